@@ -1,0 +1,65 @@
+"""Validation of actions at the API edge: clear errors, and nothing is changed on failure."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+NUM_ACTIONS = 5
+
+
+def gather(actions: Any, agents: Sequence[str], who: str) -> list[Any]:
+    """Per-agent dict to a list in agent order; unknown or missing agents raise ``ValueError``."""
+    if not isinstance(actions, Mapping):
+        raise TypeError(
+            f"{who}: actions must be a dict mapping agent names to actions, "
+            f"got {type(actions).__name__}"
+        )
+    unknown = [a for a in actions if a not in agents]
+    if unknown:
+        raise ValueError(f"{who}: unknown agent(s) {unknown}; live agents are {list(agents)}")
+    missing = [a for a in agents if a not in actions]
+    if missing:
+        raise ValueError(f"{who}: missing action(s) for {missing}; every live agent must act")
+    return [actions[a] for a in agents]
+
+
+def check_discrete(values: Any, shape: tuple[int, ...], who: str) -> np.ndarray:
+    """Integer actions in ``[0, 5)`` of exactly ``shape``, as ``int64``."""
+    arr = np.asarray(values)
+    if arr.shape != shape:
+        raise ValueError(f"{who}: discrete actions must have shape {shape}, got {arr.shape}")
+    if arr.dtype.kind not in "iu":
+        if arr.dtype.kind == "f" and np.all(np.isfinite(arr)) and np.all(arr == np.rint(arr)):
+            arr = arr.astype(np.int64)
+        else:
+            raise ValueError(
+                f"{who}: discrete actions must be integers in 0..{NUM_ACTIONS - 1} "
+                f"(no-op, left, right, down, up), got {values!r}"
+            )
+    if arr.size and (arr.min() < 0 or arr.max() >= NUM_ACTIONS):
+        raise ValueError(
+            f"{who}: discrete actions must be in 0..{NUM_ACTIONS - 1} "
+            f"(no-op, left, right, down, up), got {values!r}"
+        )
+    return arr.astype(np.int64, copy=False)
+
+
+def check_continuous(values: Any, shape: tuple[int, ...], who: str) -> np.ndarray:
+    """Finite actions in ``[0, 1]`` of exactly ``shape`` (last axis 5), as ``float64``."""
+    try:
+        arr = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{who}: continuous actions must be numbers, got {values!r}") from None
+    if arr.shape != shape:
+        raise ValueError(
+            f"{who}: continuous actions must have shape {shape} (MPE's Box(0, 1, (5,)) per "
+            f"agent), got shape {arr.shape}"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{who}: continuous actions must be finite, got {values!r}")
+    if arr.size and (arr.min() < 0.0 or arr.max() > 1.0):
+        raise ValueError(f"{who}: continuous actions must lie in [0, 1], got {values!r}")
+    return arr

@@ -1,0 +1,115 @@
+"""Visual Cooperative Navigation: N agents spread out to cover N landmarks, seen from pixels.
+
+```python
+from vmpe import cooperative_navigation_v0
+
+env = cooperative_navigation_v0.parallel_env(N=3)
+```
+
+| | |
+|---|---|
+| Agents | `agent_0` ... `agent_{N-1}` (learners), `N` landmarks |
+| Actions | `Discrete(5)`: no-op, left, right, down, up (force 5), or `Box(0, 1, (5,))` |
+| Observation | the same top-down image for every agent, `Box(0, 255, (84, 84, 3), uint8)` |
+| State | the same image (`env.state()`) |
+| Episode | truncates after `max_cycles` steps (default 25), never terminates early |
+
+**Reward** (the team reward, identical for every agent each step): minus the sum over landmarks of
+the distance to the nearest agent, minus 1 per colliding agent pair (centres closer than the sum of
+the radii).
+
+**Entities** (MPE constants of the PIC codebase at N = 3 and N = 6):
+
+| | radius | mass | accel / max speed | collides | spawn |
+|---|---|---|---|---|---|
+| agent | 0.15 | 1 | 5 / none | yes | `U[-R, R]^2` |
+| landmark | 0.05 | - | fixed | no | `U[-R, R]^2`, at least 0.3 apart where possible |
+
+World radius `R` = 3 at N = 3 and 1.5 at N = 6. Other team sizes: `N < 3` uses the N = 3 values,
+`3 < N < 6` interpolates linearly (R = 2.5 at N = 4, 2.0 at N = 5), `N > 6` keeps the N = 6 radii
+and grows `R = 1.5 * sqrt(N / 6)` so the density of entities stays constant.
+The fixed camera shows `[-h, h]^2` with `h = 1.1 R + 0.15`; every entity is drawn at least 2.5 px
+in radius. Colours: `env.unwrapped.palette` (one per agent, landmarks dark grey).
+
+**Arguments**
+
+| argument | default | meaning |
+|---|---|---|
+| `N` | 3 | number of agents and of landmarks, `N >= 1` |
+| `max_cycles` | 25 | steps per episode |
+| `continuous_actions` | `False` | `Box(0, 1, (5,))` actions as in MPE |
+| `obs_type` | `"rgb"` | `"rgb"` image, or `"state"`: MPE-style vectors (a reference) |
+| `image_size` | 84 | `int` or `(height, width)`, each >= 32 |
+| `render_mode` | `None` | `"rgb_array"` or `"human"` |
+
+Ground truth for evaluation: `infos[agent]["objects"]` (ids, roles, pixel centres, visibility) and
+`env.unwrapped.render_labels()` (per-pixel class ids).
+
+**Version history**: v0 (vmpe 0.1.0): first release.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+import numpy as np
+
+from vmpe.parallel_env import VmpeParallelEnv, make_env_functions
+from vmpe.scenario import Scenario, build_spec, check_team_size, count_pairs, preset
+
+AGENT_RADIUS = 0.15
+LANDMARK_RADIUS = 0.05
+LANDMARK_SEPARATION = 2 * AGENT_RADIUS
+_MAX_TRIES = 100
+
+
+class NavigationScenario(Scenario):
+    """Cooperative navigation at team size ``N``."""
+
+    name = "cooperative_navigation_v0"
+    roles: ClassVar[tuple[str, ...]] = ("landmark",)
+
+    def __init__(self, N: int = 3) -> None:
+        super().__init__(check_team_size(self.name, N))
+        self.world_radius = preset(self.num_agents, 3.0, 1.5, grow_beyond_6=True)
+        self.spec = build_spec(
+            self.num_agents,
+            [
+                ("agent", self.num_agents, {"radius": AGENT_RADIUS}),
+                (
+                    "landmark",
+                    self.num_agents,
+                    {"radius": LANDMARK_RADIUS, "movable": False, "collide": False},
+                ),
+            ],
+        )
+        self.view_half_extent = 1.1 * self.world_radius + AGENT_RADIUS
+
+    def spawn(self, rng: np.random.Generator) -> np.ndarray:
+        r, n = self.world_radius, self.num_agents
+        agents = rng.uniform(-r, r, (n, 2))
+        landmarks = np.empty((n, 2))
+        for i in range(n):
+            for _ in range(_MAX_TRIES):
+                candidate = rng.uniform(-r, r, 2)
+                if i == 0 or np.min(np.linalg.norm(landmarks[:i] - candidate, axis=1)) >= (
+                    LANDMARK_SEPARATION
+                ):
+                    break
+            landmarks[i] = candidate
+        return np.concatenate([agents, landmarks])
+
+    def reward(self, pos: np.ndarray, dist: np.ndarray) -> np.ndarray:
+        n = self.num_agents
+        cover = dist[:, :n, n:].min(axis=1).sum(axis=1)
+        collisions = count_pairs(self.touching(dist)[:, :n, :n])
+        return -cover - collisions
+
+
+class raw_env(VmpeParallelEnv):
+    __doc__ = VmpeParallelEnv.__doc__
+    scenario_cls = NavigationScenario
+    metadata: ClassVar[dict] = {**VmpeParallelEnv.metadata, "name": NavigationScenario.name}
+
+
+env, parallel_env = make_env_functions(raw_env)

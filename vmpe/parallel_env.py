@@ -1,0 +1,236 @@
+"""PettingZoo facades (parallel and AEC) over a batch of one of the core."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import AECEnv, ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec
+
+from vmpe.actions import NUM_ACTIONS, check_continuous, check_discrete, gather
+from vmpe.core import OBS_TYPES, BatchedCore
+from vmpe.scenario import Scenario
+from vmpe.viewer import Viewer
+
+RENDER_MODES = ("human", "rgb_array")
+
+
+def check_common_args(
+    who: str, max_cycles: Any, obs_type: Any, render_mode: Any, continuous_actions: Any
+) -> None:
+    """Raise ``ValueError`` for arguments every facade shares, naming what is allowed."""
+    if isinstance(max_cycles, bool) or not isinstance(max_cycles, (int, np.integer)):
+        raise ValueError(f"{who}: max_cycles must be a positive int, got {max_cycles!r}")
+    if max_cycles < 1:
+        raise ValueError(f"{who}: max_cycles must be a positive int, got {max_cycles!r}")
+    if obs_type not in OBS_TYPES:
+        raise ValueError(f"{who}: obs_type must be one of {OBS_TYPES}, got {obs_type!r}")
+    if render_mode is not None and render_mode not in RENDER_MODES:
+        raise ValueError(
+            f"{who}: render_mode must be None or one of {RENDER_MODES}, got {render_mode!r}"
+        )
+    if not isinstance(continuous_actions, (bool, np.bool_)):
+        raise ValueError(
+            f"{who}: continuous_actions must be True or False, got {continuous_actions!r}"
+        )
+
+
+class VmpeParallelEnv(ParallelEnv):
+    """A vmpe task as a PettingZoo ``ParallelEnv``. Each task module subclasses it as ``raw_env``.
+
+    Args:
+        N: team size (number of learning agents), default 3.
+        max_cycles: steps per episode; episodes truncate then (no early termination).
+        continuous_actions: ``Box(0, 1, (5,))`` actions instead of ``Discrete(5)``.
+        obs_type: ``"rgb"`` (the shared top-down image, default) or ``"state"`` (MPE vectors).
+        image_size: ``int`` or ``(height, width)``, each >= 32; default 84.
+        render_mode: ``None``, ``"rgb_array"`` or ``"human"`` (a pygame window).
+        **task_kwargs: task-specific options (see the task's card).
+    """
+
+    scenario_cls: ClassVar[type[Scenario]]
+    metadata: ClassVar[dict[str, Any]] = {
+        "name": "vmpe_base",
+        "render_modes": list(RENDER_MODES),
+        "render_fps": 10,
+        "is_parallelizable": True,
+    }
+
+    def __init__(
+        self,
+        N: int = 3,
+        *,
+        max_cycles: int = 25,
+        continuous_actions: bool = False,
+        obs_type: str = "rgb",
+        image_size: int | tuple[int, int] = 84,
+        render_mode: str | None = None,
+        **task_kwargs: Any,
+    ) -> None:
+        who = self.metadata["name"]
+        check_common_args(who, max_cycles, obs_type, render_mode, continuous_actions)
+        self.core = BatchedCore(self.scenario_cls(N, **task_kwargs), 1, image_size)
+        self.max_cycles = int(max_cycles)
+        self.continuous_actions = bool(continuous_actions)
+        self.obs_type = obs_type
+        self.render_mode = render_mode
+        self.possible_agents = list(self.core.agent_names)
+        self.agents: list[str] = []
+        image_space = spaces.Box(0, 255, (*self.image_shape, 3), np.uint8)
+        if obs_type == "rgb":
+            obs_space: spaces.Space = image_space
+        else:
+            obs_space = spaces.Box(-np.inf, np.inf, (self.core.state_dim,), np.float32)
+        if self.continuous_actions:
+            act_space: spaces.Space = spaces.Box(0.0, 1.0, (NUM_ACTIONS,), np.float32)
+        else:
+            act_space = spaces.Discrete(NUM_ACTIONS)
+        self.state_space = image_space
+        self.observation_spaces = {a: obs_space for a in self.possible_agents}
+        self.action_spaces = {a: act_space for a in self.possible_agents}
+        self._image: np.ndarray | None = None
+        self._viewer: Viewer | None = None
+
+    # --------------------------------------------------------------------- public attributes
+    @property
+    def palette(self) -> dict[str, tuple[int, int, int]]:
+        """Each agent's name and each other role's name, mapped to its RGB colour."""
+        return self.core.palette
+
+    @property
+    def background(self) -> tuple[int, int, int]:
+        """The RGB colour of empty arena."""
+        return self.core.background
+
+    @property
+    def camera(self) -> Any:
+        """The fixed world-to-pixel transform (:class:`vmpe.render.Camera`)."""
+        return self.core.camera
+
+    @property
+    def image_shape(self) -> tuple[int, int]:
+        """``(height, width)`` of the rendered image."""
+        return self.core.camera.height, self.core.camera.width
+
+    def observation_space(self, agent: str) -> spaces.Space:
+        return self.observation_spaces[self._known(agent)]
+
+    def action_space(self, agent: str) -> spaces.Space:
+        return self.action_spaces[self._known(agent)]
+
+    def _known(self, agent: str) -> str:
+        if agent not in self.observation_spaces:
+            raise ValueError(
+                f"{self.metadata['name']}: unknown agent {agent!r}; agents are "
+                f"{self.possible_agents}"
+            )
+        return agent
+
+    # ----------------------------------------------------------------------------- episode
+    def reset(
+        self, seed: int | None = None, options: dict | None = None
+    ) -> tuple[dict[str, Any], dict[str, Any]]:
+        self.core.reset([0], [seed])
+        self.agents = list(self.possible_agents)
+        self._image = None
+        observations, infos = self._observe()
+        if self.render_mode == "human":
+            self.render()
+        return observations, infos
+
+    def step(
+        self, actions: dict[str, Any]
+    ) -> tuple[dict, dict[str, float], dict[str, bool], dict[str, bool], dict[str, Any]]:
+        who = f"{self.metadata['name']}.step"
+        if not self.agents:
+            raise RuntimeError(
+                f"{who}: the episode is over (or reset() was never called); "
+                "call reset() to start a new one"
+            )
+        values = gather(actions, self.agents, who)
+        if self.continuous_actions:
+            arr = check_continuous(values, (len(values), NUM_ACTIONS), who)
+        else:
+            arr = check_discrete(values, (len(values),), who)
+        reward = float(
+            self.core.step(self.core.action_force(arr[None], self.continuous_actions))[0]
+        )
+        self._image = None
+        truncated = bool(self.core.steps[0] >= self.max_cycles)
+        observations, infos = self._observe()
+        rewards = dict.fromkeys(self.agents, reward)
+        terminations = dict.fromkeys(self.agents, False)
+        truncations = dict.fromkeys(self.agents, truncated)
+        if truncated:
+            self.agents = []
+        if self.render_mode == "human":
+            self.render()
+        return observations, rewards, terminations, truncations, infos
+
+    def _observe(self) -> tuple[dict[str, Any], dict[str, Any]]:
+        if self.obs_type == "rgb":
+            image = self._current_image()
+            observations = dict.fromkeys(self.agents, image)
+        else:
+            vectors = self.core.state_observations()[0]
+            observations = {a: vectors[i] for i, a in enumerate(self.possible_agents)}
+        info = {"objects": self.core.objects(0)}
+        return observations, dict.fromkeys(self.agents, info)
+
+    def _current_image(self) -> np.ndarray:
+        # Rendered at most once per step and shared by every agent; a new array each step, so
+        # frames a user keeps are never overwritten.
+        if self._image is None:
+            self._image = self.core.render()[0]
+        return self._image
+
+    # --------------------------------------------------------------------------- rendering
+    def render(self) -> np.ndarray | None:
+        """``rgb_array``: a copy of the current frame; ``human``: show it in a window."""
+        if self.render_mode is None:
+            return None
+        frame = self._current_image().copy()
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._viewer is None:
+            self._viewer = Viewer(self.metadata["name"])
+        self._viewer.show(frame, self.metadata["render_fps"])
+        return None
+
+    def render_labels(self) -> tuple[np.ndarray, tuple[str, ...]]:
+        """Per-pixel class ids ``(H, W)`` uint8 of the current frame, and the class names
+        (``names[0] == "background"``, then the palette's keys in order)."""
+        return self.core.render_labels()[0], self.core.class_names
+
+    def state(self) -> np.ndarray:
+        """The global state: the shared top-down image (a copy)."""
+        return self._current_image().copy()
+
+    def close(self) -> None:
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["_viewer"] = None  # a window cannot be pickled; a new one opens on demand
+        return state
+
+
+def make_env_functions(
+    raw_env: type[VmpeParallelEnv],
+) -> tuple[Callable[..., AECEnv], Callable[..., ParallelEnv]]:
+    """The ``env`` (AEC) and ``parallel_env`` constructors of a task module."""
+
+    def env(**kwargs: Any) -> AECEnv:
+        """The task as a PettingZoo AEC env (the parallel env through ``parallel_to_aec``)."""
+        return parallel_to_aec(raw_env(**kwargs))
+
+    def parallel_env(**kwargs: Any) -> ParallelEnv:
+        """The task as a PettingZoo ``ParallelEnv``."""
+        return raw_env(**kwargs)
+
+    return env, parallel_env

@@ -1,0 +1,78 @@
+"""Fixed top-down camera and the batched disc renderer (OpenCV, sub-pixel centres)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+MIN_RADIUS_PX = 2.5
+_SHIFT = 4  # OpenCV fixed-point bits: centres and radii in 1/16 px
+_SCALE = 1 << _SHIFT
+_COORD_LIMIT = 1 << 20  # keeps far-away entities inside OpenCV's int32 coordinates
+
+
+@dataclass(frozen=True)
+class Camera:
+    """Fixed world-to-pixel map: the square ``[-half_extent, half_extent]^2`` fills the image.
+
+    Pixel coordinates are ``(x, y)`` = (column, row) with pixel centres at integers; the world's
+    ``+y`` points up the image. The scale is the same on both axes.
+    """
+
+    half_extent: float
+    height: int
+    width: int
+
+    @property
+    def scale(self) -> float:
+        """Pixels per world unit."""
+        return min(self.height, self.width) / (2.0 * self.half_extent)
+
+    def world_to_pixel(self, xy: np.ndarray) -> np.ndarray:
+        """Map world coordinates ``(..., 2)`` to pixel coordinates ``(..., 2)``."""
+        xy = np.asarray(xy, dtype=np.float64)
+        out = np.empty_like(xy)
+        out[..., 0] = (self.width - 1) / 2.0 + xy[..., 0] * self.scale
+        out[..., 1] = (self.height - 1) / 2.0 - xy[..., 1] * self.scale
+        return out
+
+    def pixel_radius(self, radius: np.ndarray) -> np.ndarray:
+        """Drawn radius in pixels: the true radius, but at least ``MIN_RADIUS_PX``."""
+        return np.maximum(np.asarray(radius, dtype=np.float64) * self.scale, MIN_RADIUS_PX)
+
+    def visible(self, xy_px: np.ndarray) -> np.ndarray:
+        """Whether pixel-space centres lie inside the image."""
+        x, y = xy_px[..., 0], xy_px[..., 1]
+        return (x >= -0.5) & (x <= self.width - 0.5) & (y >= -0.5) & (y <= self.height - 0.5)
+
+
+def draw_order(radius_px: np.ndarray) -> list[int]:
+    """Largest discs first, so smaller entities are drawn on top and stay visible."""
+    return np.argsort(-radius_px, kind="stable").tolist()
+
+
+def render_discs(
+    centres_px: np.ndarray,
+    radius_px: np.ndarray,
+    inks: list[tuple[int, ...]],
+    background: tuple[int, ...],
+    out: np.ndarray,
+) -> np.ndarray:
+    """Draw every env's discs into ``out`` (``(batch, H, W, C)`` uint8) and return it.
+
+    ``centres_px`` is ``(batch, entities, 2)``, ``radius_px`` and ``inks`` have one entry per
+    entity (an RGB colour for images, a 1-tuple class id for label maps). No anti-aliasing, so
+    every pixel is exactly the background or one ink. Each env costs one ``cv2.circle`` per entity.
+    """
+    out[...] = background
+    fixed = np.clip(np.rint(centres_px * _SCALE), -_COORD_LIMIT, _COORD_LIMIT).astype(np.int64)
+    radii = np.rint(radius_px * _SCALE).astype(np.int64).tolist()
+    order = draw_order(radius_px)
+    for b, centres in enumerate(fixed.tolist()):
+        image = out[b]
+        for e in order:
+            x, y = centres[e]
+            cv2.circle(image, (x, y), radii[e], inks[e], -1, cv2.LINE_8, _SHIFT)
+    return out
