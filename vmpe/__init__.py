@@ -11,6 +11,17 @@ from vmpe.registration import ENV_IDS, register_all
 
 __version__ = "0.1.0"
 
+
+def vector_env(task, num_envs, **task_kwargs):  # noqa: ANN001, ANN201 - see VmpeVecEnv
+    """A stable-baselines3 ``VecEnv`` over ``num_envs`` envs of ``task``, one slot per agent.
+
+    Needs stable-baselines3 (the ``baselines`` extra); see :class:`vmpe.sb3_vec_env.VmpeVecEnv`.
+    """
+    from vmpe.sb3_vec_env import vector_env as _vector_env
+
+    return _vector_env(task, num_envs, **task_kwargs)
+
+
 register_all()
 
 __all__ = [
@@ -21,4 +32,5 @@ __all__ = [
     "cooperative_navigation_v0",
     "cooperative_push_v0",
     "prey_predator_v0",
+    "vector_env",
 ]

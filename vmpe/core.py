@@ -13,7 +13,7 @@ import numpy as np
 
 from vmpe import physics
 from vmpe.palette import BACKGROUND, make_palette
-from vmpe.render import Camera, render_discs
+from vmpe.render import Camera, DiscRenderer
 from vmpe.scenario import Scenario
 
 OBS_TYPES = ("rgb", "state")
@@ -53,8 +53,11 @@ class BatchedCore:
         self.palette = make_palette(self.agent_names, scenario.roles)
         self.background = BACKGROUND
         self.class_names: tuple[str, ...] = ("background", *self.palette)
-        self._colours = [self.palette[role] for role in self.spec.roles]
-        self._class_ids = [(self.class_names.index(role),) for role in self.spec.roles]
+        height, width = self.camera.height, self.camera.width
+        colours = [self.palette[role] for role in self.spec.roles]
+        class_ids = [(self.class_names.index(role),) for role in self.spec.roles]
+        self._draw_rgb = DiscRenderer(height, width, self.radius_px, colours, self.background)
+        self._draw_labels = DiscRenderer(height, width, self.radius_px, class_ids, (0,))
         shape = (num_envs, self.spec.num_entities, 2)
         self.pos = np.zeros(shape)
         self.vel = np.zeros(shape)
@@ -99,16 +102,12 @@ class BatchedCore:
         """RGB images of every env, ``(B, H, W, 3)`` uint8 (into ``out`` when given)."""
         if out is None:
             out = np.empty((self.num_envs, self.camera.height, self.camera.width, 3), np.uint8)
-        return render_discs(
-            self.pixel_positions(), self.radius_px, self._colours, self.background, out
-        )
+        return self._draw_rgb(self.pixel_positions(), out)
 
     def render_labels(self) -> np.ndarray:
         """Per-pixel class ids ``(B, H, W)`` uint8 (index into ``class_names``), same rasteriser."""
         out = np.empty((self.num_envs, self.camera.height, self.camera.width, 1), np.uint8)
-        return render_discs(self.pixel_positions(), self.radius_px, self._class_ids, (0,), out)[
-            ..., 0
-        ]
+        return self._draw_labels(self.pixel_positions(), out)[..., 0]
 
     def objects(self, b: int) -> dict[str, Any]:
         """Ground truth of env ``b``: ids, roles, pixel centres and visibility of every entity."""

@@ -36,6 +36,7 @@ class EntitySpec:
     num_agents: int
     radius_sum: np.ndarray = field(init=False, repr=False)
     contact_pairs: np.ndarray = field(init=False, repr=False)
+    distinct_pairs: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         n = len(self.roles)
@@ -43,8 +44,11 @@ class EntitySpec:
             if getattr(self, name).shape != (n,):
                 raise ValueError(f"EntitySpec.{name} must have shape ({n},)")
         object.__setattr__(self, "radius_sum", self.radius[:, None] + self.radius[None, :])
-        pairs = self.collide[:, None] & self.collide[None, :] & ~np.eye(n, dtype=bool)
-        object.__setattr__(self, "contact_pairs", pairs)
+        distinct = ~np.eye(n, dtype=bool)
+        object.__setattr__(self, "distinct_pairs", distinct)
+        object.__setattr__(
+            self, "contact_pairs", self.collide[:, None] & self.collide[None, :] & distinct
+        )
 
     @property
     def num_entities(self) -> int:

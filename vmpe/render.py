@@ -53,26 +53,38 @@ def draw_order(radius_px: np.ndarray) -> list[int]:
     return np.argsort(-radius_px, kind="stable").tolist()
 
 
-def render_discs(
-    centres_px: np.ndarray,
-    radius_px: np.ndarray,
-    inks: list[tuple[int, ...]],
-    background: tuple[int, ...],
-    out: np.ndarray,
-) -> np.ndarray:
-    """Draw every env's discs into ``out`` (``(batch, H, W, C)`` uint8) and return it.
+class DiscRenderer:
+    """Draws filled discs, one ink per entity, for a whole batch of envs.
 
-    ``centres_px`` is ``(batch, entities, 2)``, ``radius_px`` and ``inks`` have one entry per
-    entity (an RGB colour for images, a 1-tuple class id for label maps). No anti-aliasing, so
-    every pixel is exactly the background or one ink. Each env costs one ``cv2.circle`` per entity.
+    ``radius_px`` and ``inks`` have one entry per entity (an RGB colour for images, a 1-tuple
+    class id for label maps). No anti-aliasing, so every pixel is exactly the background or one
+    ink. Each env costs one ``cv2.circle`` per entity: at these image sizes that beats any numpy
+    rasteriser we measured, and it draws sub-pixel centres in 1/16 px.
     """
-    out[...] = background
-    fixed = np.clip(np.rint(centres_px * _SCALE), -_COORD_LIMIT, _COORD_LIMIT).astype(np.int64)
-    radii = np.rint(radius_px * _SCALE).astype(np.int64).tolist()
-    order = draw_order(radius_px)
-    for b, centres in enumerate(fixed.tolist()):
-        image = out[b]
-        for e in order:
-            x, y = centres[e]
-            cv2.circle(image, (x, y), radii[e], inks[e], -1, cv2.LINE_8, _SHIFT)
-    return out
+
+    def __init__(
+        self,
+        height: int,
+        width: int,
+        radius_px: np.ndarray,
+        inks: list[tuple[int, ...]],
+        background: tuple[int, ...],
+    ) -> None:
+        self.order = draw_order(radius_px)
+        self._radii = np.rint(np.asarray(radius_px) * _SCALE).astype(np.int64).tolist()
+        self._inks = [tuple(int(v) for v in ink) for ink in inks]
+        self._background = np.empty((height, width, len(background)), np.uint8)
+        self._background[...] = background
+
+    def __call__(self, centres_px: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """Draw ``centres_px`` (``(batch, entities, 2)``) into ``out`` (``(batch, H, W, C)``)."""
+        out[:] = self._background
+        fixed = np.rint(centres_px * _SCALE)
+        np.clip(fixed, -_COORD_LIMIT, _COORD_LIMIT, out=fixed)
+        radii, inks, order = self._radii, self._inks, self.order
+        for b, centres in enumerate(fixed.astype(np.int64).tolist()):
+            image = out[b]
+            for e in order:
+                x, y = centres[e]
+                cv2.circle(image, (x, y), radii[e], inks[e], -1, cv2.LINE_8, _SHIFT)
+        return out

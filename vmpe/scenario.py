@@ -62,8 +62,8 @@ def build_spec(num_agents: int, groups: Sequence[tuple[str, int, dict[str, Any]]
 
 
 def count_pairs(touching: np.ndarray) -> np.ndarray:
-    """Number of unordered touching pairs in a symmetric ``(B, n, n)`` boolean matrix."""
-    return np.triu(touching, k=1).sum(axis=(1, 2))
+    """Unordered touching pairs in a symmetric ``(B, n, n)`` boolean matrix, zero diagonal."""
+    return touching.sum(axis=(1, 2)) // 2
 
 
 class Scenario(abc.ABC):
@@ -96,4 +96,4 @@ class Scenario(abc.ABC):
 
     def touching(self, dist: np.ndarray) -> np.ndarray:
         """``(B, E, E)``: centres closer than the sum of the two radii (and not the same entity)."""
-        return (dist < self.spec.radius_sum) & ~np.eye(self.spec.num_entities, dtype=bool)
+        return (dist < self.spec.radius_sum) & self.spec.distinct_pairs
