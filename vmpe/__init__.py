@@ -5,6 +5,8 @@ to a shared top-down image, as PettingZoo envs (``parallel_env``, ``env``), Gymn
 centralised view) and a batched vector env for training.
 """
 
+from typing import Any
+
 from vmpe import cooperative_navigation_v0, cooperative_push_v0, prey_predator_v0
 from vmpe.gym_env import TASKS, CentralisedEnv
 from vmpe.registration import ENV_IDS, register_all
@@ -12,7 +14,7 @@ from vmpe.registration import ENV_IDS, register_all
 __version__ = "0.1.0"
 
 
-def vector_env(task, num_envs, **task_kwargs):  # noqa: ANN001, ANN201 - see VmpeVecEnv
+def vector_env(task: Any, num_envs: int, **task_kwargs: Any) -> Any:
     """A stable-baselines3 ``VecEnv`` over ``num_envs`` envs of ``task``, one slot per agent.
 
     Needs stable-baselines3 (the ``baselines`` extra); see :class:`vmpe.sb3_vec_env.VmpeVecEnv`.

@@ -8,7 +8,7 @@ env = prey_predator_v0.parallel_env(N=3)
 
 | | |
 |---|---|
-| Agents | `agent_0` ... `agent_{N-1}` (predators, learners); `N // 3` prey, `N // 3 + 1` obstacles |
+| Agents | `agent_0` ... `agent_{N-1}` (predators); `N // 3` prey, `N // 3 + 1` obstacles |
 | Actions | `Discrete(5)`: no-op, left, right, down, up (force 3), or `Box(0, 1, (5,))` |
 | Observation | the same top-down image for every agent, `Box(0, 255, (84, 84, 3), uint8)` |
 | State | the same image (`env.state()`) |

@@ -101,7 +101,7 @@ class VmpeVecEnv(VecEnv):
         return self._observe()
 
     def seed(self, seed: int | None = None) -> Sequence[int | None]:
-        """Seed arena ``b`` with ``seed + b`` at the next ``reset()``; one seed per slot returned."""
+        """Seed arena ``b`` with ``seed + b`` at the next ``reset()``; returns one seed per slot."""
         arena_seeds = super().seed(seed)[: self.num_arenas]
         self._seeds = [s for s in arena_seeds for _ in range(self.num_agents)]
         return self._seeds
@@ -213,7 +213,10 @@ class VmpeVecEnv(VecEnv):
 
 
 def vector_env(task: Any, num_envs: int, **task_kwargs: Any) -> VmpeVecEnv:
-    """A stable-baselines3 ``VecEnv`` of ``num_envs`` envs of ``task`` (a task module's name, e.g.
-    ``"cooperative_navigation_v0"``, or the module), one slot per (env, agent); see
-    :class:`VmpeVecEnv`. ``task_kwargs`` are the single env's arguments (``N``, ``image_size``...)."""
+    """A stable-baselines3 ``VecEnv`` of ``num_envs`` envs of ``task``, one slot per (env, agent).
+
+    ``task`` is a task module's name (e.g. ``"cooperative_navigation_v0"``) or the module;
+    ``task_kwargs`` are the single env's arguments (``N``, ``image_size``, ...). See
+    :class:`VmpeVecEnv`.
+    """
     return VmpeVecEnv(task, num_envs, **task_kwargs)
