@@ -63,6 +63,8 @@ class BatchedCore:
         self.vel = np.zeros(shape)
         self.steps = np.zeros(num_envs, dtype=np.int64)
         self.rngs: list[np.random.Generator | None] = [None] * num_envs
+        self._ids = np.arange(self.spec.num_entities)
+        self._pixels: np.ndarray | None = None  # pixel centres of the current positions
 
     # ----------------------------------------------------------------------------- episode
     def reset(self, env_ids: Sequence[int], seeds: Sequence[int | None]) -> None:
@@ -73,6 +75,7 @@ class BatchedCore:
             self.pos[b] = self.scenario.spawn(self.rngs[b])
             self.vel[b] = 0.0
             self.steps[b] = 0
+        self._pixels = None
 
     def step(self, agent_force: np.ndarray) -> np.ndarray:
         """Advance every env by one step under agent forces ``(B, N, 2)``; return team rewards."""
@@ -83,6 +86,7 @@ class BatchedCore:
             force += scripted
         self.pos, self.vel = physics.step(self.pos, self.vel, force, self.spec)
         self.steps += 1
+        self._pixels = None
         _, dist = physics.pairwise_distance(self.pos)
         return self.scenario.reward(self.pos, dist)
 
@@ -95,8 +99,10 @@ class BatchedCore:
 
     # ---------------------------------------------------------------------------- rendering
     def pixel_positions(self) -> np.ndarray:
-        """Entity centres in pixel coordinates, ``(B, E, 2)``."""
-        return self.camera.world_to_pixel(self.pos)
+        """Entity centres in pixel coordinates, ``(B, E, 2)`` (computed once per step)."""
+        if self._pixels is None:
+            self._pixels = self.camera.world_to_pixel(self.pos)
+        return self._pixels
 
     def render(self, out: np.ndarray | None = None) -> np.ndarray:
         """RGB images of every env, ``(B, H, W, 3)`` uint8 (into ``out`` when given)."""
@@ -111,9 +117,9 @@ class BatchedCore:
 
     def objects(self, b: int) -> dict[str, Any]:
         """Ground truth of env ``b``: ids, roles, pixel centres and visibility of every entity."""
-        xy = self.camera.world_to_pixel(self.pos[b])
+        xy = self.pixel_positions()[b].copy()
         return {
-            "id": np.arange(self.spec.num_entities),
+            "id": self._ids.copy(),
             "role": self.spec.roles,
             "xy": xy,
             "visible": self.camera.visible(xy),

@@ -37,6 +37,7 @@ class EntitySpec:
     radius_sum: np.ndarray = field(init=False, repr=False)
     contact_pairs: np.ndarray = field(init=False, repr=False)
     distinct_pairs: np.ndarray = field(init=False, repr=False)
+    speed_limited: bool = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         n = len(self.roles)
@@ -44,6 +45,7 @@ class EntitySpec:
             if getattr(self, name).shape != (n,):
                 raise ValueError(f"EntitySpec.{name} must have shape ({n},)")
         object.__setattr__(self, "radius_sum", self.radius[:, None] + self.radius[None, :])
+        object.__setattr__(self, "speed_limited", bool(np.isfinite(self.max_speed).any()))
         distinct = ~np.eye(n, dtype=bool)
         object.__setattr__(self, "distinct_pairs", distinct)
         object.__setattr__(
@@ -103,10 +105,13 @@ def integrate(
     Entities that are not movable keep zero velocity and their position.
     """
     vel = vel * (1.0 - DAMPING) + force / spec.mass[None, :, None] * DT
-    speed = np.sqrt(vel[..., 0] ** 2 + vel[..., 1] ** 2)
-    # 1 where under the limit (inf / speed >= 1 too), else the factor that brings |v| to it.
-    clip = np.minimum(1.0, spec.max_speed[None, :] / np.maximum(speed, 1e-12))
-    vel = vel * (clip * spec.movable[None, :])[..., None]
+    if spec.speed_limited:
+        speed = np.sqrt(vel[..., 0] ** 2 + vel[..., 1] ** 2)
+        # 1 where under the limit (inf / speed >= 1 too), else the factor that brings |v| to it.
+        clip = np.minimum(1.0, spec.max_speed[None, :] / np.maximum(speed, 1e-12))
+        vel = vel * (clip * spec.movable[None, :])[..., None]
+    else:
+        vel = vel * spec.movable[None, :, None]
     return pos + vel * DT, vel
 
 

@@ -32,11 +32,11 @@ class Camera:
 
     def world_to_pixel(self, xy: np.ndarray) -> np.ndarray:
         """Map world coordinates ``(..., 2)`` to pixel coordinates ``(..., 2)``."""
-        xy = np.asarray(xy, dtype=np.float64)
-        out = np.empty_like(xy)
-        out[..., 0] = (self.width - 1) / 2.0 + xy[..., 0] * self.scale
-        out[..., 1] = (self.height - 1) / 2.0 - xy[..., 1] * self.scale
-        return out
+        scale = self.scale
+        return np.asarray(xy, dtype=np.float64) * (scale, -scale) + (
+            (self.width - 1) / 2.0,
+            (self.height - 1) / 2.0,
+        )
 
     def pixel_radius(self, radius: np.ndarray) -> np.ndarray:
         """Drawn radius in pixels: the true radius, but at least ``MIN_RADIUS_PX``."""
