@@ -23,9 +23,8 @@ try:
     from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 except ImportError as _err:  # pragma: no cover - depends on the install
     raise ImportError(
-        "vmpe.vector_env needs stable-baselines3: install the CPU build of torch first "
-        "(pip install torch --index-url https://download.pytorch.org/whl/cpu), then "
-        'pip install "vmpe[baselines]"'
+        "vmpe.vector_env needs stable-baselines3: install torch first (its CPU build where "
+        'there is no GPU, see the README), then pip install "vmpe[baselines]"'
     ) from _err
 
 
