@@ -1,0 +1,36 @@
+"""Pixels to semantic tracklets or segmentation, for any visual multi-agent PettingZoo env.
+
+This package never imports ``vmpe``: an env tells the wrappers what they need through plain data
+(a palette of role colours, a label-map function, ground truth in ``infos``).
+"""
+
+from wrappers.color_detector import ColorDetector
+from wrappers.detections import Detections
+from wrappers.ego import EgoByOrder, ego_by_order
+from wrappers.graph import TrackletGraphs
+from wrappers.mot import MotCounter
+from wrappers.tracker import (
+    DEFAULT_ROLE_COST,
+    Tracker,
+    TrackState,
+    init_tracks,
+    role_cost_matrix,
+    update_tracks,
+)
+from wrappers.tracklet_wrapper import SemanticTrackletWrapper
+
+__all__ = [
+    "DEFAULT_ROLE_COST",
+    "ColorDetector",
+    "Detections",
+    "EgoByOrder",
+    "MotCounter",
+    "SemanticTrackletWrapper",
+    "TrackState",
+    "Tracker",
+    "TrackletGraphs",
+    "ego_by_order",
+    "init_tracks",
+    "role_cost_matrix",
+    "update_tracks",
+]

@@ -1,0 +1,203 @@
+"""Colour-threshold detector: one detection per same-colour connected blob."""
+
+from __future__ import annotations
+
+from collections.abc import Collection, Mapping, Sequence
+
+import cv2
+import numpy as np
+
+from wrappers.detections import Detections
+from wrappers.palette import RGB, check_color, check_palette, check_separated
+
+_MAX_ROLES = 63  # role bits live in one uint64 per pixel; bit 63 is never used
+
+
+class ColorDetector:
+    """Detect objects by colour thresholding and connected components.
+
+    A pixel belongs to a role when every channel is within ``tolerance`` of that role's colour
+    (Chebyshev distance), so anti-aliased edges and outlines are ignored rather than misread.
+    Each connected blob of one role's pixels is one detection at the blob's pixel centroid.
+    Blobs of different roles never merge, however they touch; two touching or overlapping blobs
+    of the same role are one detection (the detector cannot tell them apart), and an object
+    partly covered by another has the centroid of its visible part. Roles listed in ``single``
+    have at most one object (each agent's own colour, say): all their pixels are one detection,
+    even when an occluder cuts the blob in two, and they skip the connected-components pass.
+
+    Args:
+        palette: ``{role name: (r, g, b)}``; the order defines the role indices.
+        tolerance: per-channel colour tolerance, ``0`` (exact, for renderers without
+            anti-aliasing) to 127.
+        min_area: blobs with fewer pixels are ignored.
+        background: the background colour, skipped before classification (a fast path: most
+            pixels are background); ``None`` classifies every pixel.
+        single: roles with at most one object each.
+        connectivity: 4 or 8, the pixel neighbourhood that joins a blob.
+    """
+
+    def __init__(
+        self,
+        palette: Mapping[str, Sequence[int]],
+        *,
+        tolerance: int = 0,
+        min_area: int = 1,
+        background: Sequence[int] | None = (255, 255, 255),
+        single: Collection[str] = (),
+        connectivity: int = 8,
+    ) -> None:
+        who = type(self).__name__
+        colours = check_palette(who, palette)
+        if len(colours) > _MAX_ROLES:
+            raise ValueError(f"{who}: palette has {len(colours)} roles; allowed: at most 63")
+        if isinstance(tolerance, bool) or not isinstance(tolerance, (int, np.integer)):
+            raise TypeError(f"{who}: tolerance must be an int in 0..127, got {tolerance!r}")
+        if not 0 <= tolerance <= 127:
+            raise ValueError(f"{who}: tolerance must be an int in 0..127, got {tolerance!r}")
+        if isinstance(min_area, bool) or not isinstance(min_area, (int, np.integer)):
+            raise TypeError(f"{who}: min_area must be an int >= 1, got {min_area!r}")
+        if min_area < 1:
+            raise ValueError(f"{who}: min_area must be an int >= 1, got {min_area!r}")
+        if connectivity not in (4, 8):
+            raise ValueError(f"{who}: connectivity must be 4 or 8, got {connectivity!r}")
+        if isinstance(single, str) or not all(isinstance(r, str) for r in single):
+            raise TypeError(f"{who}: single must be a collection of role names, got {single!r}")
+        unknown = sorted(set(single) - set(colours))
+        if unknown:
+            raise ValueError(
+                f"{who}: single names roles {unknown!r} that are not in the palette; "
+                f"allowed: {tuple(colours)!r}"
+            )
+        check_separated(who, colours, int(tolerance))
+        self.palette: dict[str, RGB] = colours
+        self.roles: tuple[str, ...] = tuple(colours)
+        self.tolerance = int(tolerance)
+        self.min_area = int(min_area)
+        self.connectivity = int(connectivity)
+        self.single: frozenset[str] = frozenset(single)
+        self._single_class = np.array([False] + [r in self.single for r in self.roles])
+        self._has_single = bool(self.single)
+        self.background: RGB | None = None
+        if background is not None:
+            self.background = check_color(who, "background", background)
+            check_separated(who, {**colours, "background": self.background}, self.tolerance)
+            bg = np.array(self.background, dtype=np.int64)
+            self._bg_lo = np.clip(bg - self.tolerance, 0, 255).astype(np.uint8)
+            self._bg_hi = np.clip(bg + self.tolerance, 0, 255).astype(np.uint8)
+        # Per-channel lookup tables of role bits: a pixel's roles are the AND of its three
+        # channels' entries, so classification costs three gathers whatever the palette size.
+        self._channel_bits = np.zeros((3, 256), dtype=np.uint64)
+        for k, colour in enumerate(colours.values()):
+            for c in range(3):
+                lo, hi = max(0, colour[c] - self.tolerance), min(255, colour[c] + self.tolerance)
+                self._channel_bits[c, lo : hi + 1] |= np.uint64(1 << k)
+        self._empty = Detections.empty(self.roles)
+
+    def __repr__(self) -> str:
+        return (
+            f"ColorDetector(roles={self.roles!r}, tolerance={self.tolerance}, "
+            f"min_area={self.min_area}, background={self.background!r}, "
+            f"single={sorted(self.single)!r}, connectivity={self.connectivity})"
+        )
+
+    def _classify_sparse(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Flat indices of role pixels and their class ids (1 + role index)."""
+        _check_image(type(self).__name__, image)
+        image = np.ascontiguousarray(image)
+        flat = image.reshape(-1, 3)
+        if self.background is None:
+            idx = np.arange(flat.shape[0])
+            px = flat
+        else:
+            is_bg = cv2.inRange(image, self._bg_lo, self._bg_hi)
+            idx = np.flatnonzero(is_bg.reshape(-1) == 0)
+            px = flat[idx]
+        bits = self._channel_bits[0, px[:, 0]]
+        bits &= self._channel_bits[1, px[:, 1]]
+        bits &= self._channel_bits[2, px[:, 2]]
+        # Tolerance boxes are disjoint (checked at construction), so at most one bit is set and
+        # frexp's exponent of 2**k is k + 1: the class id, 0 for no role.
+        cls = np.frexp(bits.astype(np.float64))[1]
+        keep = cls > 0
+        return idx[keep], cls[keep].astype(np.uint8)
+
+    def classify(self, image: np.ndarray) -> np.ndarray:
+        """Per-pixel class ids ``(H, W)`` uint8: 0 for no role, ``i`` for ``roles[i - 1]``."""
+        idx, cls = self._classify_sparse(image)
+        labels = np.zeros(image.shape[0] * image.shape[1], dtype=np.uint8)
+        labels[idx] = cls
+        return labels.reshape(image.shape[:2])
+
+    def __call__(self, image: np.ndarray) -> Detections:
+        """Detect the objects in an ``(H, W, 3)`` uint8 RGB image."""
+        idx, cls = self._classify_sparse(image)
+        if idx.size == 0:
+            return self._empty
+        height, width = image.shape[:2]
+        if self._has_single:
+            # A single-object role's pixels all share one label: its class id.
+            single = self._single_class[cls]
+            comp = cls.astype(np.int64)
+            n = len(self.roles) + 1
+            multi = ~single
+            if multi.any():
+                m_comp, m = self._components(idx[multi], cls[multi], height, width)
+                comp[multi] = m_comp + n
+                n += m
+        else:
+            comp, n = self._components(idx, cls, height, width)
+        y, x = np.divmod(idx, width)
+        area = np.bincount(comp, minlength=n)
+        sum_x = np.bincount(comp, weights=x, minlength=n)
+        sum_y = np.bincount(comp, weights=y, minlength=n)
+        role = np.zeros(n, dtype=np.int64)
+        role[comp] = cls
+        keep = (area >= self.min_area) & (role > 0)
+        area = area[keep]
+        xy = np.stack((sum_x[keep], sum_y[keep]), axis=1)
+        xy /= area[:, None]
+        return Detections.trusted(xy, role[keep] - 1, self.roles)
+
+    def _components(
+        self, idx: np.ndarray, cls: np.ndarray, height: int, width: int
+    ) -> tuple[np.ndarray, int]:
+        """Connected component of each role pixel, per role; returns labels and their count."""
+        labels = np.zeros(height * width, dtype=np.uint8)
+        labels[idx] = cls
+        labels = labels.reshape(height, width)
+        # One pass over all roles' pixels at once; only blobs where two roles touch need a
+        # second, per-role pass.
+        n, components = cv2.connectedComponents(labels, connectivity=self.connectivity)
+        comp = components.reshape(-1)[idx].astype(np.int64)
+        stride = len(self.roles) + 1
+        per_comp = np.bincount(comp * stride + cls, minlength=n * stride).reshape(n, stride)
+        mixed = np.count_nonzero(per_comp, axis=1) > 1
+        if mixed.any():
+            inside = mixed[comp]
+            where = idx[inside]
+            y, x = np.divmod(where, width)
+            y0, x0 = int(y.min()), int(x.min())
+            crop = labels[y0 : int(y.max()) + 1, x0 : int(x.max()) + 1]
+            local = (y - y0) * crop.shape[1] + (x - x0)
+            inside_cls = cls[inside]
+            relabelled = np.empty(where.shape, dtype=np.int64)
+            for k in np.flatnonzero(per_comp[mixed].any(axis=0)).tolist():
+                m, sub = cv2.connectedComponents(
+                    (crop == k).view(np.uint8), connectivity=self.connectivity
+                )
+                pick = inside_cls == k
+                relabelled[pick] = n + sub.reshape(-1)[local[pick]]
+                n += m
+            comp[inside] = relabelled
+        return comp, n
+
+
+def _check_image(who: str, image: object) -> None:
+    if not isinstance(image, np.ndarray) or image.ndim != 3 or image.shape[2] != 3:
+        shape = getattr(image, "shape", None)
+        raise TypeError(
+            f"{who}: image must be an RGB ndarray of shape (H, W, 3), got "
+            f"{type(image).__name__} with shape {shape}"
+        )
+    if image.dtype != np.uint8:
+        raise TypeError(f"{who}: image must have dtype uint8, got {image.dtype}")

@@ -1,0 +1,161 @@
+"""Semantic tracklets to per-agent K-nearest graphs: node features over the last frames.
+
+Each node is one tracked object; its feature is the concatenation, most recent frame first, of
+``history`` frames of ``[role one-hot, x, y, d_left, d_right, d_top, d_bottom, seen]``:
+
+- the role one-hot has the categories ``("self", "teammate", *other_roles)``: "self" is the
+  viewing agent's own track, "teammate" any other track whose role is a team role, and every
+  non-team role has its own column;
+- ``x, y`` are the pixel coordinates scaled to ``[-1, 1]`` (pixel centres 0 and W - 1 map to -1
+  and 1);
+- ``d_*`` are the distances to the four image edges, scaled to ``[0, 1]`` (global information);
+- ``seen`` is 1 when the track was matched to a detection in that frame.
+
+Frames before a track's birth are all zeros. At the first frame the history holds copies of it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from wrappers.tracker import TrackState
+
+SELF, TEAMMATE = "self", "teammate"
+GEOMETRY = ("x", "y", "d_left", "d_right", "d_top", "d_bottom", "seen")
+
+
+class TrackletGraphs:
+    """Keeps the feature history of the tracks and builds each agent's graph from it.
+
+    Args:
+        roles: the detector's role names (the tracks' role vocabulary).
+        team_roles: roles of the team; their tracks are "self" or "teammate".
+        k: neighbours per agent besides itself.
+        history: frames per node.
+    """
+
+    def __init__(
+        self, roles: Sequence[str], team_roles: Sequence[str], k: int, history: int
+    ) -> None:
+        self.roles = tuple(roles)
+        self.team_roles = tuple(r for r in self.roles if r in set(team_roles))
+        self.other_roles = tuple(r for r in self.roles if r not in set(team_roles))
+        self.categories: tuple[str, ...] = (SELF, TEAMMATE, *self.other_roles)
+        self.k = int(k)
+        self.history = int(history)
+        self.frame_size = len(self.categories) + len(GEOMETRY)
+        self.node_size = self.frame_size * self.history
+        self._is_team = np.array([r in self.team_roles for r in self.roles])
+        self._geo = 2 + len(self.other_roles)
+        # Rows of the role one-hot of the non-team roles, indexed by role.
+        self._one_hot = np.zeros((len(self.roles), len(self.other_roles)), dtype=np.float32)
+        for j, r in enumerate(self.other_roles):
+            self._one_hot[self.roles.index(r), j] = 1.0
+        # (u, v) in [0, 1]^2 -> (x, y, d_left, d_right, d_top, d_bottom).
+        self._affine = np.array([[2, 0, 1, -1, 0, 0], [0, 2, 0, 0, 1, -1]], dtype=np.float64)
+        self._offset = np.array([-1, -1, 0, 1, 0, 1], dtype=np.float64)
+        self._rows: np.ndarray | None = None
+        self._rows_cache = np.arange(0)
+
+    def feature_names(self) -> tuple[str, ...]:
+        """Name of each entry of a node's feature vector (``t-0`` is the latest frame)."""
+        per_frame = (*self.categories, *GEOMETRY)
+        return tuple(f"{name}@t-{i}" for i in range(self.history) for name in per_frame)
+
+    def low_high(self) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds of a node's features, for the observation space."""
+        low = np.zeros(self.frame_size, dtype=np.float32)
+        low[len(self.categories) : len(self.categories) + 2] = -1.0
+        high = np.ones(self.frame_size, dtype=np.float32)
+        return np.tile(low, self.history), np.tile(high, self.history)
+
+    def _frame(self, state: TrackState, height: int, width: int) -> np.ndarray:
+        """One frame's viewer-independent rows ``(T + 1, F)``; the last row is padding.
+
+        Columns 0 and 1 hold "born" and "born with a team role"; ``build`` turns them into the
+        viewer's "self" and "teammate" columns.
+        """
+        t = len(state)
+        rows = np.zeros((t + 1, self.frame_size), dtype=np.float32)
+        body = rows[:t]
+        born = state.born
+        body[:, 0] = born
+        body[:, 1] = self._is_team[state.role]
+        body[:, 2 : self._geo] = self._one_hot[state.role]
+        # x, y in [-1, 1] and the four edge distances in [0, 1] are affine in (u, v).
+        uv = state.xy * (1.0 / max(width - 1, 1), 1.0 / max(height - 1, 1))
+        body[:, self._geo : self._geo + 6] = uv @ self._affine + self._offset
+        body[:, -1] = state.seen
+        if not born.all():
+            body[~born] = 0.0
+        return rows
+
+    def reset(self, state: TrackState, height: int, width: int) -> None:
+        """Start a new episode's history, filled with copies of its first frame."""
+        rows = self._frame(state, height, width)
+        self._rows = np.repeat(rows[:, None, :], self.history, axis=1)
+
+    def push(self, state: TrackState, height: int, width: int) -> None:
+        """Append a frame (the tracks must be the ones of this episode)."""
+        assert self._rows is not None, "reset() first"
+        self._rows[:, 1:] = self._rows[:, :-1]
+        self._rows[:, 0] = self._frame(state, height, width)
+
+    def build(
+        self, state: TrackState, ego: np.ndarray, height: int, width: int
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Every agent's graph from the latest frame.
+
+        Args:
+            state: the latest tracks (the ones last pushed).
+            ego: ``(A,)`` int64 track index of each agent, -1 where its own track is unknown.
+            height, width: the image size.
+
+        Returns:
+            ``nodes`` ``(A, K + 1, node_size)`` float32 (the agent's own node first, then its
+            K nearest tracks by current distance, nearest first, zero rows as padding),
+            ``mask`` ``(A, K + 1)`` float32 (1 for a real node), and ``index`` ``(A, K + 1)``
+            int64 (the track of each node, -1 for padding).
+        """
+        assert self._rows is not None, "reset() first"
+        t, a, k1 = len(state), ego.shape[0], self.k + 1
+        known = ego >= 0
+        everyone = bool(known.all())
+        if everyone:
+            origin = state.xy[ego]
+        else:
+            centre = np.array([(width - 1) / 2.0, (height - 1) / 2.0])
+            origin = np.where(known[:, None], state.xy[np.maximum(ego, 0)], centre)
+        diff = state.xy[None, :, :] - origin[:, None, :]
+        dist = np.einsum("atk,atk->at", diff, diff)
+        if not state.born.all():
+            dist[:, ~state.born] = np.inf
+        # Own track first; an agent whose track is unknown gets a padding row in its place.
+        if everyone:
+            dist[self._agent_rows(a), ego] = -1.0
+        else:
+            dist[np.flatnonzero(known), ego[known]] = -1.0
+        order = np.argsort(dist, axis=1, kind="stable")[:, :k1]
+        index = np.full((a, k1), t, dtype=np.int64)
+        index[:, : order.shape[1]] = order
+        index[:, : order.shape[1]][np.isinf(dist[self._agent_rows(a)[:, None], order])] = t
+        if not everyone:
+            index[~known, 1:] = index[~known, :-1]
+            index[~known, 0] = t
+        valid = index < t
+        nodes = self._rows[index]  # (A, K + 1, history, F)
+        own = (index == ego[:, None])[:, :, None]
+        nodes[..., 0] *= own
+        nodes[..., 1] *= ~own
+        return (
+            nodes.reshape(a, k1, self.node_size),
+            valid.astype(np.float32),
+            np.where(valid, index, -1),
+        )
+
+    def _agent_rows(self, a: int) -> np.ndarray:
+        if self._rows_cache.shape[0] != a:
+            self._rows_cache = np.arange(a)
+        return self._rows_cache

@@ -1,0 +1,213 @@
+"""``SemanticTrackletWrapper``: pixels to per-agent graphs of semantic tracklets."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from wrappers.base import ObservationWrapperBase
+from wrappers.detections import Detections
+from wrappers.ego import EgoFn, EgoResolver
+from wrappers.graph import TrackletGraphs
+from wrappers.image_source import ImageSource, check_image_source, grab_image
+from wrappers.tracker import Tracker, TrackState
+
+OBS_FORMATS = ("dict", "box")
+
+
+class SemanticTrackletWrapper(ObservationWrapperBase):
+    """Replace each agent's observation by its graph of the K nearest semantic tracklets.
+
+    Every step: take the shared image (``image_source``), detect objects (``detector``), drop
+    each detection with probability ``drop_rate``, track (``tracker``), and build per agent the
+    nodes of its own track and its ``k`` nearest tracks, each node the last ``history`` frames
+    of [role one-hot ("self", "teammate", other roles), coordinates in [-1, 1], distances to the
+    four image edges, seen flag] (see ``wrappers.graph``). Rewards, terminations and infos pass
+    through unchanged; tracks reset on ``reset()``.
+
+    Observation space of every agent, with ``D = history * (n_categories + 7)``:
+
+    - ``obs_format="dict"``: ``Dict(nodes=Box((k + 1, D)), mask=Box(0, 1, (k + 1,)))``;
+    - ``obs_format="box"``: ``Box((k + 1, D + 1))``, the mask as the last column.
+
+    Args:
+        env: a PettingZoo ParallelEnv whose shared image the wrapper can get.
+        detector: any callable ``image -> wrappers.Detections``, e.g. ``ColorDetector``.
+        ego: which track is each agent: ``None`` (the role named like the agent), a mapping
+            ``agent -> role`` (the first track of that role), or a callable
+            ``(agent, tracks) -> track index`` such as ``wrappers.ego_by_order``.
+        k: neighbours per agent besides itself (>= 1); missing ones are masked padding.
+        history: frames per node (>= 1); the paper uses 4.
+        drop_rate: probability in ``[0, 1)`` of dropping each detection before tracking (the
+            paper's robustness study), drawn from a generator seeded by ``reset(seed=...)``;
+            the first frame of an episode is never dropped, so that tracks start complete.
+        image_source: ``"observation"`` (any agent's observation; all are the same image),
+            ``"render"`` (``env.render()`` in ``rgb_array`` mode), ``"state"`` (``env.state()``),
+            or a callable ``(env, observations) -> image``.
+        roles: the detector's role names; default ``detector.roles``.
+        team_roles: roles whose tracks are "self"/"teammate"; default the roles named like an
+            agent plus the roles ``ego`` names.
+        tracker: the tracker to use (default ``Tracker()``); it is reset on ``reset()``.
+        obs_format: ``"dict"`` or ``"box"``.
+    """
+
+    def __init__(
+        self,
+        env: ParallelEnv,
+        detector: Callable[[np.ndarray], Detections],
+        *,
+        ego: Mapping[str, str] | EgoFn | None = None,
+        k: int = 6,
+        history: int = 4,
+        drop_rate: float = 0.0,
+        image_source: ImageSource = "observation",
+        roles: Sequence[str] | None = None,
+        team_roles: Sequence[str] | None = None,
+        tracker: Tracker | None = None,
+        obs_format: str = "dict",
+    ) -> None:
+        super().__init__(env)
+        who = type(self).__name__
+        if not callable(detector):
+            raise TypeError(
+                f"{who}: detector must be a callable image -> wrappers.Detections, got "
+                f"{type(detector).__name__}"
+            )
+        roles = getattr(detector, "roles", None) if roles is None else roles
+        if roles is None:
+            raise ValueError(
+                f"{who}: the detector {detector!r} has no .roles; pass roles=(role names)"
+            )
+        if isinstance(roles, str) or not all(isinstance(r, str) for r in roles) or not roles:
+            raise TypeError(f"{who}: roles must be a non-empty sequence of str, got {roles!r}")
+        for name, value, low in (("k", k, 1), ("history", history, 1)):
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+                raise ValueError(f"{who}: {name} must be an int >= {low}, got {value!r}")
+        if isinstance(drop_rate, bool) or not isinstance(drop_rate, (int, float, np.floating)):
+            raise TypeError(f"{who}: drop_rate must be a float in [0, 1), got {drop_rate!r}")
+        if not 0.0 <= float(drop_rate) < 1.0:
+            raise ValueError(f"{who}: drop_rate must be a float in [0, 1), got {drop_rate!r}")
+        if obs_format not in OBS_FORMATS:
+            raise ValueError(f"{who}: obs_format must be one of {OBS_FORMATS}, got {obs_format!r}")
+        if tracker is not None and not isinstance(tracker, Tracker):
+            raise TypeError(f"{who}: tracker must be a wrappers.Tracker, got {tracker!r}")
+        check_image_source(who, env, image_source)
+        self.detector = detector
+        self.roles: tuple[str, ...] = tuple(roles)
+        self.image_source = image_source
+        self.drop_rate = float(drop_rate)
+        self.obs_format = obs_format
+        self.tracker = Tracker() if tracker is None else tracker
+        self._ego = EgoResolver(who, ego, self.possible_agents, self.roles)
+        if team_roles is None:
+            team = set(self.possible_agents) | self._ego.roles
+        else:
+            unknown = sorted(set(team_roles) - set(self.roles))
+            if unknown:
+                raise ValueError(
+                    f"{who}: team_roles {unknown!r} are not among the roles {self.roles!r}"
+                )
+            team = set(team_roles)
+        self.graphs = TrackletGraphs(self.roles, [r for r in self.roles if r in team], k, history)
+        self.k = int(k)
+        self.history = int(history)
+        self.metadata["name"] = f"{self.metadata.get('name', type(env).__name__)}_tracklets"
+        self._agent_row = {a: i for i, a in enumerate(self.possible_agents)}
+        low, high = self.graphs.low_high()
+        rows = self.k + 1
+        for agent in self.possible_agents:
+            if obs_format == "dict":
+                space: spaces.Space = spaces.Dict(
+                    {
+                        "nodes": spaces.Box(
+                            np.tile(low, (rows, 1)), np.tile(high, (rows, 1)), dtype=np.float32
+                        ),
+                        "mask": spaces.Box(0.0, 1.0, (rows,), dtype=np.float32),
+                    }
+                )
+            else:
+                space = spaces.Box(
+                    np.tile(np.append(low, 0.0), (rows, 1)),
+                    np.tile(np.append(high, 1.0), (rows, 1)),
+                    dtype=np.float32,
+                )
+            self._observation_spaces[agent] = space
+        self._rng = np.random.default_rng()
+        self.last_image: np.ndarray | None = None
+        self.last_detections: Detections | None = None
+        self.tracks: TrackState | None = None
+        self.trail: list[np.ndarray] = []
+        self.ego_tracks: np.ndarray = np.full(len(self.possible_agents), -1, dtype=np.int64)
+        self.neighbours: np.ndarray = np.full((len(self.possible_agents), rows), -1, dtype=np.int64)
+
+    @property
+    def categories(self) -> tuple[str, ...]:
+        """The role one-hot categories of a node: ``("self", "teammate", *other roles)``."""
+        return self.graphs.categories
+
+    def feature_names(self) -> tuple[str, ...]:
+        """The name of each column of ``nodes`` (``t-0`` is the latest frame)."""
+        return self.graphs.feature_names()
+
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+        """Reset the env and the tracker; ``seed`` also seeds the detection dropping."""
+        obs, infos = self.env.reset(seed=seed, options=options)
+        if seed is not None:
+            self._rng = np.random.default_rng(seed)
+        self.tracker.reset()
+        self.trail = []
+        if not obs and self.image_source == "observation":
+            return {}, infos
+        return self._process(obs, first=True), infos
+
+    def step(self, actions: dict[str, Any]) -> tuple[dict[str, Any], ...]:
+        """Step the env and return tracklet observations for the agents it observed."""
+        obs, rewards, terminations, truncations, infos = self.env.step(actions)
+        if not obs and self.image_source == "observation":
+            return {}, rewards, terminations, truncations, infos
+        return self._process(obs, first=False), rewards, terminations, truncations, infos
+
+    def _process(self, obs: Mapping[str, Any], first: bool) -> dict[str, Any]:
+        who = type(self).__name__
+        image = grab_image(who, self.env, self.image_source, obs)
+        detections = self.detector(image)
+        if not isinstance(detections, Detections):
+            raise TypeError(
+                f"{who}: the detector returned {type(detections).__name__}; allowed: a "
+                f"wrappers.Detections"
+            )
+        if detections.role_names != self.roles:
+            raise ValueError(
+                f"{who}: the detector returned roles {detections.role_names!r}; expected "
+                f"{self.roles!r}"
+            )
+        if self.drop_rate > 0.0 and not first and len(detections):
+            detections = detections.select(self._rng.random(len(detections)) >= self.drop_rate)
+        state = self.tracker.update(detections)
+        height, width = image.shape[:2]
+        if first:
+            self.graphs.reset(state, height, width)
+        else:
+            self.graphs.push(state, height, width)
+        self.trail = [state.xy, *self.trail[: self.history - 1]]
+        ego = self._ego.resolve(state)
+        nodes, mask, index = self.graphs.build(state, ego, height, width)
+        self.last_image, self.last_detections, self.tracks = image, detections, state
+        self.ego_tracks, self.neighbours = ego, index
+        out: dict[str, Any] = {}
+        rows = self._agent_row
+        if self.obs_format == "dict":
+            for agent in obs:
+                i = rows[agent]
+                out[agent] = {"nodes": nodes[i], "mask": mask[i]}
+        else:
+            packed = np.concatenate((nodes, mask[..., None]), axis=-1)
+            for agent in obs:
+                out[agent] = packed[rows[agent]]
+        return out
