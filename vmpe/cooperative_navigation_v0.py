@@ -28,8 +28,12 @@ the radii).
 World radius `R` = 3 at N = 3 and 1.5 at N = 6. Other team sizes: `N < 3` uses the N = 3 values,
 `3 < N < 6` interpolates linearly (R = 2.5 at N = 4, 2.0 at N = 5), `N > 6` keeps the N = 6 radii
 and grows `R = 1.5 * sqrt(N / 6)` so the density of entities stays constant.
-The fixed camera shows `[-h, h]^2` with `h = 1.1 R + 0.15`; every entity is drawn at least 2.5 px
-in radius. Colours: `env.unwrapped.palette` (one per agent, landmarks dark grey).
+The fixed camera shows `[-h, h]^2` with `h = 1.1 R + 0.15`. At 84 px, agents are drawn 3.5 px
+and landmarks 2.5 px in radius. Colours: `env.unwrapped.palette` (one per agent, landmarks dark
+grey).
+Drawn radii: the true radius in pixels, at least 2.5 px, and each larger physical size at least 1
+px more than the next smaller one (smaller entities are drawn on top, so they never hide a bigger
+one completely).
 
 **Arguments**
 

@@ -28,9 +28,11 @@ touching meaning centres closer than the sum of the radii.
 
 Other team sizes: the ball's mass is `2 N / 3` (which gives both presets: heavier for bigger
 teams); the agent radius is 0.06 for `N <= 3`, interpolated linearly for `3 < N < 6`, 0.04 for
-`N >= 6`. The arena does not grow. The fixed camera shows `[-1.2, 1.2]^2`; every entity is drawn at
-least 2.5 px in radius. Colours: `env.unwrapped.palette` (one per agent, ball dark green, target
-light grey).
+`N >= 6`. The arena does not grow. The fixed camera shows `[-1.2, 1.2]^2`. Colours:
+`env.unwrapped.palette` (one per agent, ball dark green, target light grey).
+Drawn radii: the true radius in pixels, at least 2.5 px, and each larger physical size at least 1
+px more than the next smaller one (smaller entities are drawn on top, so they never hide a bigger
+one completely).
 
 **Arguments**
 

@@ -81,10 +81,11 @@ class BatchedCore:
         """Advance every env by one step under agent forces ``(B, N, 2)``; return team rewards."""
         force = np.zeros_like(self.pos)
         force[:, : self.num_agents] = agent_force
-        scripted = self.scenario.scripted_force(self.pos, self.vel, self.rngs)
+        pairwise = physics.pairwise_distance(self.pos)
+        scripted = self.scenario.scripted_force(self.pos, *pairwise, self.rngs)
         if scripted is not None:
             force += scripted
-        self.pos, self.vel = physics.step(self.pos, self.vel, force, self.spec)
+        self.pos, self.vel = physics.step(self.pos, self.vel, force, self.spec, pairwise)
         self.steps += 1
         self._pixels = None
         _, dist = physics.pairwise_distance(self.pos)

@@ -59,8 +59,10 @@ def main(argv: list[str] | None = None) -> None:
             stem = args.out / f"{task}_N{n}"
             iio.imwrite(stem.with_suffix(".png"), big[0])
             iio.imwrite(stem.with_suffix(".gif"), np.stack(big), duration=100, loop=0)
-            print(f"{task} N={n}: {len(frames) - 1} steps, team return {team_return:.1f}, "
-                  f"wrote {stem}.gif and .png")
+            print(
+                f"{task} N={n}: {len(frames) - 1} steps, team return {team_return:.1f}, "
+                f"wrote {stem}.gif and .png"
+            )
 
 
 if __name__ == "__main__":

@@ -64,19 +64,22 @@ def pairwise_distance(pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return delta, dist
 
 
-def contact_forces(pos: np.ndarray, spec: EntitySpec) -> np.ndarray:
+def contact_forces(
+    pos: np.ndarray,
+    spec: EntitySpec,
+    pairwise: tuple[np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
     """Soft contact force on every entity, ``(batch, entities, 2)``.
 
     For each colliding pair, ``F = c * dir * k * log(1 + exp(-(d - d_min) / k))`` with
-    ``d_min`` the sum of the two radii; non-colliding pairs contribute nothing.
+    ``d_min`` the sum of the two radii; non-colliding pairs contribute nothing. ``pairwise`` is
+    ``pairwise_distance(pos)`` when the caller already has it.
     """
-    delta, dist = pairwise_distance(pos)
+    delta, dist = pairwise_distance(pos) if pairwise is None else pairwise
     k = CONTACT_MARGIN
-    penetration = np.logaddexp(0.0, -(dist - spec.radius_sum) / k) * k
+    penetration = np.logaddexp(0.0, (spec.radius_sum - dist) / k) * k
     # dist == 0 gives delta == 0, so the clamp only avoids 0/0, not a real force.
-    magnitude = np.where(
-        spec.contact_pairs, CONTACT_FORCE * penetration / np.maximum(dist, 1e-12), 0.0
-    )
+    magnitude = (CONTACT_FORCE * spec.contact_pairs) * penetration / np.maximum(dist, 1e-12)
     return (delta * magnitude[..., None]).sum(axis=2)
 
 
@@ -116,7 +119,11 @@ def integrate(
 
 
 def step(
-    pos: np.ndarray, vel: np.ndarray, action_force: np.ndarray, spec: EntitySpec
+    pos: np.ndarray,
+    vel: np.ndarray,
+    action_force: np.ndarray,
+    spec: EntitySpec,
+    pairwise: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Apply action forces plus contact forces and integrate one step of ``DT``."""
-    return integrate(pos, vel, action_force + contact_forces(pos, spec), spec)
+    return integrate(pos, vel, action_force + contact_forces(pos, spec, pairwise), spec)

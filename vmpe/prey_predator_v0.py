@@ -34,8 +34,11 @@ is about to hit, back towards the arena when beyond `0.8 R` from the centre, plu
 
 `N` must be a multiple of 3. World radius `R` = 1 at N = 3 and 1.5 at N = 6; `3 < N < 6` cannot
 occur; `N > 6` grows `R = 1.5 * sqrt(N / 6)`. The fixed camera shows `[-h, h]^2` with
-`h = 1.1 R + 0.2`; every entity is drawn at least 2.5 px in radius. Colours:
-`env.unwrapped.palette` (one per predator, prey dark red, obstacles black).
+`h = 1.1 R + 0.2`. Colours: `env.unwrapped.palette` (one per predator, prey dark red, obstacles
+black).
+Drawn radii: the true radius in pixels, at least 2.5 px, and each larger physical size at least 1
+px more than the next smaller one (smaller entities are drawn on top, so they never hide a bigger
+one completely).
 
 **Arguments**
 
@@ -119,35 +122,42 @@ class PreyPredatorScenario(Scenario):
         return 10.0 * catches - 0.1 * chase - collisions
 
     def scripted_force(
-        self, pos: np.ndarray, vel: np.ndarray, rngs: Sequence[np.random.Generator]
+        self,
+        pos: np.ndarray,
+        delta: np.ndarray,
+        dist: np.ndarray,
+        rngs: Sequence[np.random.Generator],
     ) -> np.ndarray:
         force = np.zeros_like(pos)
-        accel = self.spec.accel[self.prey]
+        accel = self.spec.accel[self.prey][None, :, None]
         if self.prey_policy == "random":
             actions = np.stack([rng.integers(0, 5, self.num_prey) for rng in rngs])
-            force[:, self.prey] = discrete_to_force(actions, accel)
+            force[:, self.prey] = discrete_to_force(actions, accel[0, :, 0])
             return force
         noise = np.stack([rng.normal(0.0, ESCAPE_NOISE, (self.num_prey, 2)) for rng in rngs])
-        prey = pos[:, self.prey]
-        direction = _repulsion(prey, pos[:, : self.num_agents], power=1)
-        direction = _unit(direction)
-        direction += OBSTACLE_AVOIDANCE * _repulsion(prey, pos[:, self.obstacles], power=3)
-        radius = np.linalg.norm(prey, axis=-1, keepdims=True)
+        n, prey, obstacles = self.num_agents, self.prey, self.obstacles
+        # Each predator pushes with weight 1/d, each obstacle with 1/d^3 (felt only when close).
+        flee = (delta[:, prey, :n] / _clamped(dist[:, prey, :n]) ** 2).sum(axis=2)
+        direction = flee / _norm(flee)
+        dodge = (delta[:, prey, obstacles] / _clamped(dist[:, prey, obstacles]) ** 4).sum(axis=2)
+        direction += OBSTACLE_AVOIDANCE * dodge
+        prey_pos = pos[:, prey]
+        radius = _norm(prey_pos)
         excess = np.maximum(radius - ARENA_FRACTION * self.world_radius, 0.0) / self.world_radius
-        direction -= ARENA_PULL * excess * prey / np.maximum(radius, 1e-9)
-        force[:, self.prey] = _unit(direction + noise) * accel[None, :, None]
+        direction -= ARENA_PULL * excess * prey_pos / radius
+        direction += noise
+        force[:, prey] = direction / _norm(direction) * accel
         return force
 
 
-def _repulsion(points: np.ndarray, sources: np.ndarray, power: int) -> np.ndarray:
-    """Sum over sources of ``(p - s) / |p - s|^(power + 1)``: pushes weighted by ``1/d^power``."""
-    away = points[:, :, None] - sources[:, None]
-    d = np.maximum(np.linalg.norm(away, axis=-1, keepdims=True), 1e-3)
-    return (away / d ** (power + 1)).sum(axis=2)
+def _clamped(d: np.ndarray) -> np.ndarray:
+    """Distances ``(...)`` as ``(..., 1)``, at least 1e-3 so that weights stay finite."""
+    return np.maximum(d, 1e-3)[..., None]
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    return v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), 1e-9)
+def _norm(v: np.ndarray) -> np.ndarray:
+    """Euclidean norms of ``(..., 2)`` vectors as ``(..., 1)``, at least 1e-9."""
+    return np.maximum(np.sqrt(v[..., 0] ** 2 + v[..., 1] ** 2), 1e-9)[..., None]
 
 
 class raw_env(VmpeParallelEnv):

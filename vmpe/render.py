@@ -8,6 +8,7 @@ import cv2
 import numpy as np
 
 MIN_RADIUS_PX = 2.5
+SIZE_STEP_PX = 1.0
 _SHIFT = 4  # OpenCV fixed-point bits: centres and radii in 1/16 px
 _SCALE = 1 << _SHIFT
 _COORD_LIMIT = 1 << 20  # keeps far-away entities inside OpenCV's int32 coordinates
@@ -39,8 +40,17 @@ class Camera:
         )
 
     def pixel_radius(self, radius: np.ndarray) -> np.ndarray:
-        """Drawn radius in pixels: the true radius, but at least ``MIN_RADIUS_PX``."""
-        return np.maximum(np.asarray(radius, dtype=np.float64) * self.scale, MIN_RADIUS_PX)
+        """Drawn radius in pixels of each entity: its true radius, but at least
+        ``MIN_RADIUS_PX``, and sizes keep their order: each larger physical radius is drawn at
+        least ``SIZE_STEP_PX`` bigger than the next smaller one, so that a small entity drawn on
+        top of a bigger one (a landmark on its agent) never hides it."""
+        radius = np.asarray(radius, dtype=np.float64)
+        drawn = np.empty_like(radius)
+        previous = -np.inf
+        for size in np.unique(radius):  # ascending
+            previous = max(size * self.scale, MIN_RADIUS_PX, previous + SIZE_STEP_PX)
+            drawn[radius == size] = previous
+        return drawn
 
     def visible(self, xy_px: np.ndarray) -> np.ndarray:
         """Whether pixel-space centres lie inside the image."""

@@ -89,9 +89,16 @@ class Scenario(abc.ABC):
         """Team reward ``(batch,)`` from positions and pairwise distances after the step."""
 
     def scripted_force(
-        self, pos: np.ndarray, vel: np.ndarray, rngs: Sequence[np.random.Generator]
+        self,
+        pos: np.ndarray,
+        delta: np.ndarray,
+        dist: np.ndarray,
+        rngs: Sequence[np.random.Generator],
     ) -> np.ndarray | None:
-        """Forces ``(batch, entities, 2)`` on scripted non-agent entities, or ``None``."""
+        """Forces ``(batch, entities, 2)`` on scripted non-agent entities, or ``None``.
+
+        ``delta`` and ``dist`` are the pairwise offsets and distances of ``pos``.
+        """
         return None
 
     def touching(self, dist: np.ndarray) -> np.ndarray:
