@@ -6,9 +6,11 @@ This package never imports ``vmpe``: an env tells the wrappers what they need th
 
 from wrappers.color_detector import ColorDetector
 from wrappers.detections import Detections
+from wrappers.drawing import draw_tracks, draw_wrapper, record_episode, save_gif, save_png
 from wrappers.ego import EgoByOrder, ego_by_order
 from wrappers.graph import TrackletGraphs
 from wrappers.mot import MotCounter
+from wrappers.segmentation_wrapper import SegmentationWrapper
 from wrappers.tracker import (
     DEFAULT_ROLE_COST,
     Tracker,
@@ -25,12 +27,18 @@ __all__ = [
     "Detections",
     "EgoByOrder",
     "MotCounter",
+    "SegmentationWrapper",
     "SemanticTrackletWrapper",
     "TrackState",
     "Tracker",
     "TrackletGraphs",
+    "draw_tracks",
+    "draw_wrapper",
     "ego_by_order",
     "init_tracks",
+    "record_episode",
     "role_cost_matrix",
+    "save_gif",
+    "save_png",
     "update_tracks",
 ]

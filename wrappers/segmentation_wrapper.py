@@ -1,0 +1,179 @@
+"""``SegmentationWrapper``: the shared image as per-pixel class ids or one-hot channels."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from wrappers.base import ObservationWrapperBase
+from wrappers.color_detector import ColorDetector
+from wrappers.image_source import ImageSource, check_image_source, grab_image, is_image_space
+from wrappers.palette import check_palette
+
+LabelFn = Callable[[], tuple[np.ndarray, Sequence[str]]]
+"""``() -> (labels (H, W) uint8, class names)`` with ``names[0] == "background"``."""
+
+BACKGROUND = "background"
+
+
+class SegmentationWrapper(ObservationWrapperBase):
+    """Replace each agent's observation by a semantic segmentation of the shared image.
+
+    Classes are ``("background", *palette)``: class 0 is everything that is no palette role.
+    The labels come from the env's ground-truth label map when it has one (``label_fn``, by
+    default ``env.unwrapped.render_labels`` where it exists, as in vmpe), else from colour
+    thresholds of the palette on the shared image. Every agent gets the same array.
+
+    Observation space of every agent (channel-first, uint8):
+
+    - ``one_hot=False``: ``Box(0, C - 1, (1, H, W))``, the class ids;
+    - ``one_hot=True``: ``Box(0, on_value, (C, H, W))``, one channel per class. With
+      ``on_value=255`` Stable-Baselines3 treats it as an image (and scales it to [0, 1]).
+
+    Args:
+        env: a PettingZoo ParallelEnv.
+        palette: ``{role: (r, g, b)}``; default ``env.unwrapped.palette``.
+        one_hot: one channel per class instead of one channel of class ids.
+        label_fn: ``"auto"`` (the env's ``render_labels`` if any, else colours), ``None``
+            (always colours), or a callable ``() -> (labels, names)``.
+        image_source: where the image for colour thresholds comes from (see
+            ``SemanticTrackletWrapper``).
+        tolerance: per-channel colour tolerance of the thresholds.
+        image_shape: ``(H, W)``; needed only when neither the observation nor the state space
+            is an image space.
+        on_value: the value of a set one-hot entry, 1 to 255.
+    """
+
+    def __init__(
+        self,
+        env: ParallelEnv,
+        palette: Mapping[str, Sequence[int]] | None = None,
+        *,
+        one_hot: bool = False,
+        label_fn: LabelFn | str | None = "auto",
+        image_source: ImageSource = "observation",
+        tolerance: int = 0,
+        image_shape: tuple[int, int] | None = None,
+        on_value: int = 1,
+    ) -> None:
+        super().__init__(env)
+        who = type(self).__name__
+        if palette is None:
+            palette = getattr(env.unwrapped, "palette", None)
+            if palette is None:
+                raise ValueError(
+                    f"{who}: {type(env.unwrapped).__name__} has no .palette; pass palette="
+                    f"{{role: (r, g, b)}}"
+                )
+        colours = check_palette(who, palette)
+        if BACKGROUND in colours:
+            raise ValueError(f"{who}: {BACKGROUND!r} is reserved for class 0; rename that role")
+        self.classes: tuple[str, ...] = (BACKGROUND, *colours)
+        if isinstance(on_value, bool) or not isinstance(on_value, (int, np.integer)):
+            raise TypeError(f"{who}: on_value must be an int in 1..255, got {on_value!r}")
+        if not 1 <= on_value <= 255:
+            raise ValueError(f"{who}: on_value must be an int in 1..255, got {on_value!r}")
+        if label_fn == "auto":
+            fn = getattr(env.unwrapped, "render_labels", None)
+            label_fn = fn if callable(fn) else None
+        elif label_fn is not None and not callable(label_fn):
+            raise TypeError(
+                f"{who}: label_fn must be 'auto', None or a callable () -> (labels, names), "
+                f"got {label_fn!r}"
+            )
+        self.label_fn: LabelFn | None = label_fn
+        self.image_source = image_source
+        self.one_hot = bool(one_hot)
+        self.on_value = int(on_value)
+        self._detector: ColorDetector | None = None
+        if label_fn is None:
+            check_image_source(who, env, image_source)
+            self._detector = ColorDetector(colours, tolerance=tolerance, background=None)
+        self.height, self.width = self._image_shape(who, image_shape)
+        self._lut_names: tuple[str, ...] | None = None
+        self._lut = np.zeros(256, dtype=np.uint8)
+        self._ids = np.arange(len(self.classes), dtype=np.uint8)[:, None, None]
+        self.metadata["name"] = f"{self.metadata.get('name', type(env).__name__)}_segmentation"
+        n = len(self.classes)
+        for agent in self.possible_agents:
+            if self.one_hot:
+                space = spaces.Box(0, self.on_value, (n, self.height, self.width), np.uint8)
+            else:
+                space = spaces.Box(0, n - 1, (1, self.height, self.width), np.uint8)
+            self._observation_spaces[agent] = space
+
+    def _image_shape(self, who: str, image_shape: tuple[int, int] | None) -> tuple[int, int]:
+        if image_shape is not None:
+            ok = len(image_shape) == 2 and all(
+                isinstance(s, (int, np.integer)) and s > 0 for s in image_shape
+            )
+            if not ok:
+                raise ValueError(f"{who}: image_shape must be (H, W) > 0, got {image_shape!r}")
+            return int(image_shape[0]), int(image_shape[1])
+        candidates = [self.env.observation_space(a) for a in self.possible_agents[:1]]
+        candidates.append(getattr(self.env, "state_space", None))
+        for space in candidates:
+            if is_image_space(space):
+                return int(space.shape[0]), int(space.shape[1])
+        raise ValueError(
+            f"{who}: neither the observation nor the state space is an image space, so the "
+            f"image size is unknown; pass image_shape=(H, W)"
+        )
+
+    def labels(self, obs: Mapping[str, Any]) -> np.ndarray:
+        """Class ids ``(H, W)`` uint8 of the current frame."""
+        who = type(self).__name__
+        if self.label_fn is None:
+            assert self._detector is not None
+            labels = self._detector.classify(grab_image(who, self.env, self.image_source, obs))
+        else:
+            raw, names = self.label_fn()
+            labels = self._lut[raw] if self._remap(who, tuple(names)) else raw
+        if labels.shape != (self.height, self.width):
+            raise ValueError(
+                f"{who}: labels have shape {labels.shape}, but the observation space says "
+                f"{(self.height, self.width)}; pass image_shape=(H, W)"
+            )
+        return labels
+
+    def _remap(self, who: str, names: tuple[str, ...]) -> bool:
+        """Prepare the lookup from the label function's ids to ours; whether one is needed."""
+        if names != self._lut_names:
+            index = {c: i for i, c in enumerate(self.classes)}
+            unknown = [n for n in names if n not in index]
+            if unknown or not names or names[0] != BACKGROUND or len(names) > 256:
+                raise ValueError(
+                    f"{who}: label_fn class names {names!r} must start with {BACKGROUND!r} and "
+                    f"use only {self.classes!r}; unknown: {unknown!r}"
+                )
+            self._lut[:] = 0
+            self._lut[: len(names)] = [index[n] for n in names]
+            self._lut_names = names
+            self._identity = names == self.classes[: len(names)]
+        return not self._identity
+
+    def _observe(self, obs: Mapping[str, Any]) -> dict[str, np.ndarray]:
+        labels = self.labels(obs)
+        if self.one_hot:
+            out = (self._ids == labels[None]).view(np.uint8)
+            if self.on_value != 1:
+                out = out * np.uint8(self.on_value)
+        else:
+            out = labels[None]
+        return dict.fromkeys(obs, out)
+
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+        """Reset the env; observations are segmentations."""
+        obs, infos = self.env.reset(seed=seed, options=options)
+        return (self._observe(obs) if obs else {}), infos
+
+    def step(self, actions: dict[str, Any]) -> tuple[dict[str, Any], ...]:
+        """Step the env; observations are segmentations."""
+        obs, rewards, terminations, truncations, infos = self.env.step(actions)
+        return (self._observe(obs) if obs else {}), rewards, terminations, truncations, infos
