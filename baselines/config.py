@@ -1,0 +1,166 @@
+"""Run arguments, the shared PPO hyperparameters and the valid representation/architecture pairs.
+
+One :class:`PPOConfig` serves every representation: the comparison is never tuned unevenly.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any
+
+from baselines.envs import EPISODE_STEPS, TASKS
+
+BASELINES: dict[tuple[str, str], str] = {
+    ("pixels", "cnn"): "None+CNN",
+    ("segmentation", "cnn"): "Segmentation+CNN",
+    ("tracklets", "mlp"): "Tracklets+MLP",
+    ("tracklets", "gcn"): "Tracklets+GCN",
+}
+"""The paper's four baselines: (representation, architecture) -> the paper's row name."""
+
+ARCHS = ("cnn", "mlp", "gcn")
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    """PPO hyperparameters, the same for every representation and task.
+
+    ``num_arenas`` arenas of N agents give ``num_arenas * N`` slots; a rollout is ``n_steps``
+    steps of every slot (``n_steps`` a multiple of the 25-step episode).
+    """
+
+    num_arenas: int = 8
+    n_steps: int = 100
+    minibatches: int = 4
+    n_epochs: int = 4
+    learning_rate: float = 3e-4
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    clip_range: float = 0.2
+    ent_coef: float = 0.01
+    vf_coef: float = 0.5
+    max_grad_norm: float = 0.5
+    normalize_reward: bool = True
+    features_dim: int = 128
+    gcn_layers: int = 2
+    pi_layers: tuple[int, ...] = (64, 64)
+    vf_layers: tuple[int, ...] = (64, 64)
+    k: int = 6
+    history: int = 4
+
+
+@dataclass
+class TrainArgs:
+    """Arguments of one training run (the CLI of ``python -m baselines.train``).
+
+    Attributes:
+        task: ``navigation``, ``prey_predator`` or ``push``.
+        agents: team size N.
+        repr: ``pixels``, ``segmentation`` or ``tracklets``.
+        arch: ``cnn`` (pixels, segmentation), ``mlp`` or ``gcn`` (tracklets).
+        timesteps: training budget in agent-steps (SB3 timesteps: one per slot and step).
+        seed: seeds torch, the action sampling, the arenas and the detection dropping.
+        out: run directory (results, checkpoints, TensorBoard logs).
+        drop_rate: probability of dropping each detection (tracklets only).
+        evaluations: number of evaluations over the run (the paper: 60, every 1,000 episodes).
+        eval_episodes: episodes per evaluation (the paper: 100).
+        checkpoints: checkpoints over the run (plus the final one).
+        max_minutes: stop training after this wall time (0: no limit); the run then ends early.
+        progress: show a progress bar.
+        ppo: the shared hyperparameters.
+    """
+
+    task: str = "navigation"
+    agents: int = 3
+    repr: str = "tracklets"
+    arch: str = "gcn"
+    timesteps: int = 300_000
+    seed: int = 0
+    out: str = "runs/train"
+    drop_rate: float = 0.0
+    evaluations: int = 40
+    eval_episodes: int = 20
+    checkpoints: int = 4
+    max_minutes: float = 0.0
+    progress: bool = True
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+
+    @property
+    def baseline(self) -> str:
+        """The paper's name of this representation/architecture pair."""
+        return BASELINES[(self.repr, self.arch)]
+
+    @property
+    def rollout_steps(self) -> int:
+        """Agent-steps per PPO rollout."""
+        return self.ppo.num_arenas * self.agents * self.ppo.n_steps
+
+    def total_timesteps(self) -> int:
+        """The budget rounded up to whole rollouts (what SB3 actually trains)."""
+        rollouts = max(1, -(-self.timesteps // self.rollout_steps))
+        return rollouts * self.rollout_steps
+
+    def eval_every(self) -> int:
+        """Training episodes (arena episodes) between evaluations, a multiple of num_arenas."""
+        episodes = self.total_timesteps() // (self.agents * EPISODE_STEPS)
+        arenas = self.ppo.num_arenas
+        rounds = max(1, round(episodes / arenas / max(1, self.evaluations)))
+        return rounds * arenas
+
+    def identity(self) -> dict[str, Any]:
+        """What defines the experiment (a resumed run must match it; the budget may grow)."""
+        d = to_dict(self)
+        for key in ("timesteps", "out", "progress", "max_minutes"):
+            d.pop(key)
+        return d
+
+
+def check_args(args: TrainArgs) -> None:
+    """Raise ``ValueError`` with what is allowed for an impossible combination of arguments."""
+    if args.task not in TASKS:
+        raise ValueError(f"--task must be one of {tuple(TASKS)}, got {args.task!r}")
+    if args.repr not in ("pixels", "segmentation", "tracklets"):
+        raise ValueError(f"--repr must be pixels, segmentation or tracklets, got {args.repr!r}")
+    if args.arch not in ARCHS:
+        raise ValueError(f"--arch must be one of {ARCHS}, got {args.arch!r}")
+    if (args.repr, args.arch) not in BASELINES:
+        pairs = ", ".join(f"--repr {r} --arch {a}" for r, a in BASELINES)
+        raise ValueError(
+            f"--repr {args.repr} cannot be used with --arch {args.arch}: images go to the CNN "
+            f"and tracklet graphs to the MLP or GCN. Allowed pairs: {pairs}"
+        )
+    if args.drop_rate and args.repr != "tracklets":
+        raise ValueError(
+            f"--drop-rate {args.drop_rate} drops detections, which only --repr tracklets has; "
+            f"remove --drop-rate or use --repr tracklets"
+        )
+    if not 0.0 <= args.drop_rate < 1.0:
+        raise ValueError(f"--drop-rate must be in [0, 1), got {args.drop_rate}")
+    if args.agents < 1:
+        raise ValueError(f"--agents must be >= 1, got {args.agents}")
+    if args.task == "prey_predator" and args.agents % 3:
+        raise ValueError(
+            f"--task prey_predator needs --agents a multiple of 3 (N predators, N/3 prey), "
+            f"got {args.agents}"
+        )
+    if args.timesteps < 1:
+        raise ValueError(f"--timesteps must be >= 1, got {args.timesteps}")
+    if args.evaluations < 1 or args.eval_episodes < 1:
+        raise ValueError("--evaluations and --eval-episodes must be >= 1")
+    if args.ppo.n_steps % EPISODE_STEPS:
+        raise ValueError(f"PPOConfig.n_steps must be a multiple of {EPISODE_STEPS}")
+
+
+def to_dict(args: TrainArgs) -> dict[str, Any]:
+    """JSON-friendly dict of the arguments (tuples as lists)."""
+    d = dataclasses.asdict(args)
+    d["ppo"] = {k: list(v) if isinstance(v, tuple) else v for k, v in d["ppo"].items()}
+    return d
+
+
+def from_dict(d: dict[str, Any]) -> TrainArgs:
+    """Inverse of :func:`to_dict`."""
+    d = dict(d)
+    ppo = {k: tuple(v) if isinstance(v, list) else v for k, v in d.pop("ppo", {}).items()}
+    return TrainArgs(**d, ppo=PPOConfig(**ppo))

@@ -1,0 +1,202 @@
+"""Env construction: the fast path over ``vmpe.vector_env`` and a generic PettingZoo path.
+
+- :func:`make_vmpe_vec_env`: a vmpe task as one SB3 ``VecEnv`` with one slot per (arena, agent)
+  (parameter sharing), the representation applied to the whole batch
+  (``baselines.representations``).
+- :func:`make_pettingzoo_vec_env`: any PettingZoo ``ParallelEnv`` whose agents share spaces,
+  through SuperSuit's ``pettingzoo_env_to_vec_env_v1`` and ``concat_vec_envs_v1``; wrap the env
+  first with :class:`PixelObservation` (pixels with an agent-indicator plane) or with
+  ``wrappers.SemanticTrackletWrapper`` (tracklets).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import cv2
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+from stable_baselines3.common.vec_env import VecEnv
+
+import vmpe
+from baselines.representations import (
+    REPRESENTATIONS,
+    PixelsVecEnv,
+    SegmentationVecEnv,
+    TrackletVecEnv,
+)
+from wrappers.base import ObservationWrapperBase
+from wrappers.image_source import ImageSource, check_image_source, grab_image
+
+TASKS: dict[str, str] = {
+    "navigation": "cooperative_navigation_v0",
+    "prey_predator": "prey_predator_v0",
+    "push": "cooperative_push_v0",
+}
+"""CLI task names and the vmpe task modules they stand for."""
+
+EPISODE_STEPS = 25
+"""Steps per episode in every vmpe task (``max_cycles``), as in the paper's VMPE."""
+
+
+def task_module_name(task: str) -> str:
+    """The vmpe module of a CLI task name (or of a module name), or a ``ValueError``."""
+    if task in TASKS:
+        return TASKS[task]
+    if task in TASKS.values():
+        return task
+    raise ValueError(f"unknown task {task!r}; allowed: {tuple(TASKS)}")
+
+
+def make_vmpe_vec_env(
+    task: str,
+    num_arenas: int,
+    *,
+    representation: str,
+    N: int = 3,
+    seed: int | None = None,
+    k: int = 6,
+    history: int = 4,
+    drop_rate: float = 0.0,
+    image_size: int = 84,
+) -> VecEnv:
+    """``num_arenas`` arenas of a vmpe task as a VecEnv of ``num_arenas * N`` slots.
+
+    Args:
+        task: ``navigation``, ``prey_predator`` or ``push`` (or the vmpe module name).
+        num_arenas: arenas stepped together.
+        representation: ``pixels``, ``segmentation`` or ``tracklets``.
+        N: team size.
+        seed: if given, arena ``b`` is seeded with ``seed + b`` at the first reset.
+        k, history, drop_rate: tracklet options (``tracklets`` only).
+        image_size: side of the rendered square image.
+    """
+    if representation not in REPRESENTATIONS:
+        raise ValueError(f"unknown representation {representation!r}; allowed: {REPRESENTATIONS}")
+    if representation != "tracklets" and drop_rate:
+        raise ValueError(
+            f"drop_rate={drop_rate} drops detections, which only the tracklets representation "
+            f"has; use representation='tracklets' or drop_rate=0"
+        )
+    base = vmpe.vector_env(
+        task_module_name(task), num_arenas, N=N, image_size=image_size, max_cycles=EPISODE_STEPS
+    )
+    if representation == "pixels":
+        venv: VecEnv = PixelsVecEnv(base)
+    elif representation == "segmentation":
+        venv = SegmentationVecEnv(base)
+    else:
+        venv = TrackletVecEnv(base, k=k, history=history, drop_rate=drop_rate)
+    if seed is not None:
+        venv.seed(seed)
+    return venv
+
+
+class PixelObservation(ObservationWrapperBase):
+    """Each agent observes the shared image, resized, channel-first, plus an indicator plane.
+
+    For PettingZoo envs this project did not write. The agent indicator is a constant plane of
+    value ``round(255 * (i + 1) / n)`` for the ``i``-th of ``n`` possible agents (SuperSuit's
+    ``agent_indicator_v0`` idea as one channel), since such envs may draw all agents alike.
+    Infos get ``TimeLimit.truncated`` so SB3 bootstraps truncated episodes.
+
+    Args:
+        env: a PettingZoo ParallelEnv.
+        image_source: ``"render"`` (``env.render()``, render_mode ``"rgb_array"``),
+            ``"observation"`` or ``"state"``, or a callable ``(env, observations) -> image``.
+        image_size: side of the square image after resizing (OpenCV, area interpolation).
+    """
+
+    def __init__(
+        self, env: ParallelEnv, image_source: ImageSource = "render", image_size: int = 84
+    ) -> None:
+        super().__init__(env)
+        check_image_source(type(self).__name__, env, image_source)
+        self.image_source = image_source
+        self.image_size = int(image_size)
+        space = spaces.Box(0, 255, (4, self.image_size, self.image_size), np.uint8)
+        n = len(self.possible_agents)
+        self._plane = {a: round(255 * (i + 1) / n) for i, a in enumerate(self.possible_agents)}
+        self._observation_spaces = dict.fromkeys(self.possible_agents, space)
+
+    def _convert(self, obs: dict[str, Any]) -> dict[str, np.ndarray]:
+        if not obs:
+            return {}
+        image = grab_image(type(self).__name__, self.env, self.image_source, obs)
+        size = (self.image_size, self.image_size)
+        image = cv2.resize(image, size, interpolation=cv2.INTER_AREA).transpose(2, 0, 1)
+        out = {}
+        for agent in obs:
+            frame = np.empty((4, *size), np.uint8)
+            frame[:3] = image
+            frame[3] = self._plane[agent]
+            out[agent] = frame
+        return out
+
+    def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
+        obs, infos = self.env.reset(seed=seed, options=options)
+        return self._convert(obs), infos
+
+    def step(self, actions: dict[str, Any]) -> tuple[dict, ...]:
+        obs, rewards, terminations, truncations, infos = self.env.step(actions)
+        return (
+            self._convert(obs),
+            rewards,
+            terminations,
+            truncations,
+            mark_truncation(infos, terminations, truncations),
+        )
+
+
+class MarkTruncation(ObservationWrapperBase):
+    """Adds ``TimeLimit.truncated`` to infos (SuperSuit's vector env drops the truncation flag)."""
+
+    def __init__(self, env: ParallelEnv) -> None:
+        super().__init__(env)
+        self._observation_spaces = {a: env.observation_space(a) for a in self.possible_agents}
+
+    def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
+        return self.env.reset(seed=seed, options=options)
+
+    def step(self, actions: dict[str, Any]) -> tuple[dict, ...]:
+        obs, rewards, terminations, truncations, infos = self.env.step(actions)
+        return (
+            obs,
+            rewards,
+            terminations,
+            truncations,
+            mark_truncation(infos, terminations, truncations),
+        )
+
+
+def mark_truncation(
+    infos: dict[str, dict], terminations: dict[str, bool], truncations: dict[str, bool]
+) -> dict[str, dict]:
+    """Infos with ``TimeLimit.truncated`` set where an agent was truncated, not terminated."""
+    out = {}
+    for agent, info in infos.items():
+        cut = bool(truncations.get(agent, False)) and not bool(terminations.get(agent, False))
+        out[agent] = {**info, "TimeLimit.truncated": cut} if cut else info
+    return out
+
+
+def make_pettingzoo_vec_env(
+    env_fn: Callable[[], ParallelEnv], num_envs: int, seed: int | None = None
+) -> VecEnv:
+    """A PettingZoo ParallelEnv as an SB3 VecEnv with one slot per (copy, agent) (SuperSuit).
+
+    ``env_fn()`` must give an env whose agents share observation and action spaces and live
+    and die together (e.g. ``PixelObservation(mpe2.simple_spread_v3.parallel_env(...))``).
+    """
+    import supersuit as ss
+
+    env = env_fn()
+    if not isinstance(env, MarkTruncation | PixelObservation):
+        env = MarkTruncation(env)
+    vec = ss.pettingzoo_env_to_vec_env_v1(env)
+    venv = ss.concat_vec_envs_v1(vec, num_envs, num_cpus=0, base_class="stable_baselines3")
+    if seed is not None:
+        venv.seed(seed)
+    return venv

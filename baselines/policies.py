@@ -1,0 +1,68 @@
+"""The PPO model of a baseline: policy class, features extractor and heads from the config."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from stable_baselines3 import PPO
+from stable_baselines3.common.vec_env import VecEnv
+
+from baselines.config import PPOConfig
+from baselines.extractors import GCNExtractor, SmallCNN, TrackletMLPExtractor
+
+
+def policy_spec(arch: str, ppo: PPOConfig) -> tuple[str, dict[str, Any]]:
+    """SB3 policy name and ``policy_kwargs`` of an architecture (``cnn``, ``mlp``, ``gcn``).
+
+    Policy and value share the extractor and have separate MLP heads
+    (``net_arch=dict(pi=..., vf=...)``), as in the paper.
+    """
+    heads = {"net_arch": {"pi": list(ppo.pi_layers), "vf": list(ppo.vf_layers)}}
+    width = ppo.features_dim
+    if arch == "cnn":
+        extractor: dict[str, Any] = {
+            "features_extractor_class": SmallCNN,
+            "features_extractor_kwargs": {"features_dim": width},
+        }
+        return "CnnPolicy", {**extractor, **heads}
+    hidden = [width] * ppo.gcn_layers
+    if arch == "gcn":
+        extractor = {
+            "features_extractor_class": GCNExtractor,
+            "features_extractor_kwargs": {"hidden": hidden},
+        }
+    elif arch == "mlp":
+        extractor = {
+            "features_extractor_class": TrackletMLPExtractor,
+            "features_extractor_kwargs": {"hidden": hidden},
+        }
+    else:
+        raise ValueError(f"unknown architecture {arch!r}; allowed: cnn, mlp, gcn")
+    return "MultiInputPolicy", {**extractor, **heads}
+
+
+def make_model(
+    arch: str, venv: VecEnv, ppo: PPOConfig, seed: int, tensorboard_log: str | None = None
+) -> PPO:
+    """A PPO model on ``venv`` with the shared hyperparameters (CPU)."""
+    policy, policy_kwargs = policy_spec(arch, ppo)
+    rollout = venv.num_envs * ppo.n_steps
+    return PPO(
+        policy,
+        venv,
+        learning_rate=ppo.learning_rate,
+        n_steps=ppo.n_steps,
+        batch_size=max(1, rollout // ppo.minibatches),
+        n_epochs=ppo.n_epochs,
+        gamma=ppo.gamma,
+        gae_lambda=ppo.gae_lambda,
+        clip_range=ppo.clip_range,
+        ent_coef=ppo.ent_coef,
+        vf_coef=ppo.vf_coef,
+        max_grad_norm=ppo.max_grad_norm,
+        policy_kwargs=policy_kwargs,
+        tensorboard_log=tensorboard_log,
+        seed=seed,
+        device="cpu",
+        verbose=0,
+    )

@@ -1,0 +1,243 @@
+"""The three representations of the baselines, applied to a whole batch of vmpe arenas.
+
+Each is an SB3 ``VecEnvWrapper`` over :func:`vmpe.vector_env` (slots env-major: slot
+``b * N + i`` is ``agent_i`` of arena ``b``):
+
+- :class:`PixelsVecEnv` (``pixels``): the shared RGB image, channel-first, plus one
+  agent-identity channel.
+- :class:`SegmentationVecEnv` (``segmentation``): the ground-truth label map as one-hot
+  channels ``[self, teammates, *other roles]``, channel-first.
+- :class:`TrackletVecEnv` (``tracklets``): each agent's graph of its K nearest semantic
+  tracklets, made per arena by the ``wrappers`` pieces (``ColorDetector``, ``Tracker``,
+  ``TrackletGraphs``) exactly as ``wrappers.SemanticTrackletWrapper`` makes them for one env.
+
+Agent identity for the CNN baselines: all agents see one image, so each slot gets a binary
+"self" channel (0 or 255): the pixels of the agent's own body. For pixels it is found by exact
+match of the agent's palette colour (vmpe draws without anti-aliasing); for segmentation it is
+the agent's class in the label map. Tracklets carry identity in the "self" role of the node.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
+
+from wrappers import ColorDetector, Detections, Tracker, TrackletGraphs
+from wrappers.ego import EgoResolver
+
+REPRESENTATIONS = ("pixels", "segmentation", "tracklets")
+
+
+def _check_vmpe(who: str, venv: VecEnv) -> None:
+    needed = ("num_arenas", "num_agents", "palette", "possible_agents", "render_labels")
+    missing = [name for name in needed if not hasattr(venv, name)]
+    if missing:
+        raise TypeError(
+            f"{who}: venv must be a vmpe.vector_env (obs_type='rgb'); {type(venv).__name__} "
+            f"lacks {missing}. For other PettingZoo envs use baselines.envs.make_pettingzoo_vec_env"
+        )
+    space = venv.observation_space
+    if not (isinstance(space, spaces.Box) and space.dtype == np.uint8 and len(space.shape) == 3):
+        raise TypeError(f"{who}: venv must give RGB images (obs_type='rgb'), got {space}")
+
+
+class _ArenaVecEnv(VecEnvWrapper):
+    """Per-arena observation transform of a vmpe vector env, terminal observations included."""
+
+    def __init__(self, venv: VecEnv, observation_space: spaces.Space) -> None:
+        _check_vmpe(type(self).__name__, venv)
+        super().__init__(venv, observation_space=observation_space)
+        self.num_arenas: int = venv.num_arenas
+        self.num_agents: int = venv.num_agents
+        self.palette: dict[str, tuple[int, int, int]] = venv.palette
+        self.possible_agents: list[str] = list(venv.possible_agents)
+
+    def _images(self, obs: np.ndarray) -> np.ndarray:
+        return obs[:: self.num_agents]
+
+    def reset(self) -> Any:
+        obs = self.venv.reset()
+        return self._observe(self._images(obs), None, first=np.ones(self.num_arenas, bool))
+
+    def step_wait(self) -> tuple[Any, np.ndarray, np.ndarray, list[dict[str, Any]]]:
+        obs, rewards, dones, infos = self.venv.step_wait()
+        n = self.num_agents
+        finished = np.flatnonzero(dones[::n])
+        if finished.size:
+            terminal = np.stack([infos[b * n]["terminal_observation"] for b in finished])
+            out = self._observe(terminal, finished, first=np.zeros(finished.size, bool))
+            for j, b in enumerate(finished.tolist()):
+                for i in range(n):
+                    infos[b * n + i]["terminal_observation"] = _slot(out, j * n + i)
+        first = np.zeros(self.num_arenas, bool)
+        first[finished] = True
+        return self._observe(self._images(obs), None, first), rewards, dones, infos
+
+    def _observe(self, images: np.ndarray, arenas: np.ndarray | None, first: np.ndarray) -> Any:
+        """Slot observations of ``images`` ``(A, H, W, 3)`` of ``arenas`` (None: all)."""
+        raise NotImplementedError
+
+    def render_labels(self) -> tuple[np.ndarray, tuple[str, ...]]:
+        """The wrapped vector env's label maps and class names."""
+        return self.venv.render_labels()
+
+    def ground_truth(self) -> list[dict[str, Any]]:
+        """The wrapped vector env's ground-truth objects per arena."""
+        return self.venv.ground_truth()
+
+
+def _slot(out: Any, k: int) -> Any:
+    if isinstance(out, dict):
+        return {key: value[k] for key, value in out.items()}
+    return out[k]
+
+
+class PixelsVecEnv(_ArenaVecEnv):
+    """RGB image, channel-first, and the agent's "self" mask: ``(slots, 4, H, W)`` uint8."""
+
+    def __init__(self, venv: VecEnv) -> None:
+        _check_vmpe(type(self).__name__, venv)
+        height, width, _ = venv.observation_space.shape
+        super().__init__(venv, spaces.Box(0, 255, (4, height, width), np.uint8))
+        colours = [venv.palette[a] for a in venv.possible_agents]
+        self._colours = np.array(colours, dtype=np.uint8)[None, :, None, None, :]
+
+    def _observe(self, images: np.ndarray, arenas: np.ndarray | None, first: np.ndarray) -> Any:
+        a, n = images.shape[0], self.num_agents
+        out = np.empty((a, n, 4, *images.shape[1:3]), np.uint8)
+        out[:, :, :3] = images.transpose(0, 3, 1, 2)[:, None]
+        own = np.all(images[:, None] == self._colours, axis=-1)
+        out[:, :, 3] = own.view(np.uint8) * np.uint8(255)
+        return out.reshape(a * n, 4, *images.shape[1:3])
+
+
+class SegmentationVecEnv(_ArenaVecEnv):
+    """Ground-truth label map as one-hot channels ``[self, teammates, *other roles]`` (0/255).
+
+    Live frames use the env's label map (``render_labels()``); terminal frames, whose label
+    map is gone after the auto-reset, use the exact-colour classes of the terminal image, which
+    equal the label map for vmpe's renderer (no anti-aliasing; tested).
+    """
+
+    def __init__(self, venv: VecEnv) -> None:
+        _check_vmpe(type(self).__name__, venv)
+        _, names = venv.render_labels()
+        agents = list(venv.possible_agents)
+        self.others = tuple(c for c in names[1:] if c not in agents)
+        height, width, _ = venv.observation_space.shape
+        channels = 2 + len(self.others)
+        super().__init__(venv, spaces.Box(0, 255, (channels, height, width), np.uint8))
+        self.class_names = tuple(names)
+        self.detector = ColorDetector(venv.palette, background=venv.core.background)
+        if self.detector.roles != self.class_names[1:]:
+            raise ValueError(
+                f"SegmentationVecEnv: palette roles {self.detector.roles} do not match the label "
+                f"classes {self.class_names[1:]}"
+            )
+        # Channel of each class id per agent: own class -> 0, other agents -> 1, other roles.
+        table = np.full((len(agents), len(names)), -1, dtype=np.int64)
+        for i in range(len(agents)):
+            for c, name in enumerate(names):
+                if name == agents[i]:
+                    table[i, c] = 0
+                elif name in agents:
+                    table[i, c] = 1
+                elif name in self.others:
+                    table[i, c] = 2 + self.others.index(name)
+        self._channel_of = table
+
+    def _observe(self, images: np.ndarray, arenas: np.ndarray | None, first: np.ndarray) -> Any:
+        if arenas is None:
+            labels, _ = self.venv.render_labels()
+        else:
+            labels = np.stack([self.detector.classify(image) for image in images])
+        return self.one_hot(labels)
+
+    def one_hot(self, labels: np.ndarray) -> np.ndarray:
+        """``(A, H, W)`` class ids to ``(A * N, C, H, W)`` uint8 per-agent one-hot channels."""
+        a, n = labels.shape[0], self.num_agents
+        channels = self.observation_space.shape[0]
+        out = np.zeros((a, n, channels, *labels.shape[1:]), np.uint8)
+        for i in range(n):
+            chan = self._channel_of[i][labels]  # (A, H, W)
+            for c in range(channels):
+                out[:, i, c] = (chan == c).view(np.uint8) * np.uint8(255)
+        return out.reshape(a * n, channels, *labels.shape[1:])
+
+
+class TrackletVecEnv(_ArenaVecEnv):
+    """Every agent's graph of semantic tracklets: ``Dict(nodes=(slots, K + 1, D), mask=...)``.
+
+    Per arena: ``ColorDetector`` on the shared image, random dropping of detections with
+    probability ``drop_rate`` (never on an episode's first frame), the ``Tracker``, and
+    ``TrackletGraphs`` for the K nearest tracks of each agent, as
+    ``wrappers.SemanticTrackletWrapper`` does for one env; arena ``b`` of a vector env seeded
+    with ``s`` matches that wrapper over ``parallel_env`` reset with ``seed=s + b`` (tested).
+
+    Args:
+        venv: a ``vmpe.vector_env`` with RGB observations.
+        k: neighbours per agent besides itself.
+        history: frames per node (the paper: 4).
+        drop_rate: probability in ``[0, 1)`` of dropping each detection.
+    """
+
+    def __init__(self, venv: VecEnv, k: int = 6, history: int = 4, drop_rate: float = 0.0) -> None:
+        who = type(self).__name__
+        _check_vmpe(who, venv)
+        if not 0.0 <= float(drop_rate) < 1.0:
+            raise ValueError(f"{who}: drop_rate must be a float in [0, 1), got {drop_rate!r}")
+        agents = list(venv.possible_agents)
+        self.detector = ColorDetector(venv.palette, background=venv.core.background, single=agents)
+        roles = self.detector.roles
+        self.graphs = [TrackletGraphs(roles, agents, k, history) for _ in range(venv.num_arenas)]
+        self.trackers = [Tracker() for _ in range(venv.num_arenas)]
+        self.ego = EgoResolver(who, None, agents, roles)
+        low, high = self.graphs[0].low_high()
+        rows = int(k) + 1
+        space = spaces.Dict(
+            {
+                "nodes": spaces.Box(
+                    np.tile(low, (rows, 1)), np.tile(high, (rows, 1)), dtype=np.float32
+                ),
+                "mask": spaces.Box(0.0, 1.0, (rows,), dtype=np.float32),
+            }
+        )
+        super().__init__(venv, space)
+        self.k, self.history, self.drop_rate = int(k), int(history), float(drop_rate)
+        self._rngs = [np.random.default_rng() for _ in range(venv.num_arenas)]
+        self.tracks: list[Any] = [None] * venv.num_arenas
+        self.neighbours = np.full((venv.num_arenas, self.num_agents, rows), -1, dtype=np.int64)
+
+    def seed(self, seed: int | None = None) -> Any:
+        """Seed the env (arena ``b`` with ``seed + b``) and arena ``b``'s dropping likewise."""
+        if seed is not None:
+            self._rngs = [np.random.default_rng(seed + b) for b in range(self.num_arenas)]
+        return self.venv.seed(seed)
+
+    def _observe(self, images: np.ndarray, arenas: np.ndarray | None, first: np.ndarray) -> Any:
+        ids = np.arange(self.num_arenas) if arenas is None else arenas
+        a, n, rows = ids.size, self.num_agents, self.k + 1
+        size = self.observation_space["nodes"].shape[1]
+        nodes = np.empty((a, n, rows, size), np.float32)
+        mask = np.empty((a, n, rows), np.float32)
+        height, width = images.shape[1:3]
+        for j, b in enumerate(ids.tolist()):
+            detections: Detections = self.detector(images[j])
+            if self.drop_rate > 0.0 and not first[j] and len(detections):
+                keep = self._rngs[b].random(len(detections)) >= self.drop_rate
+                detections = detections.select(keep)
+            if first[j]:
+                self.trackers[b].reset()
+            state = self.trackers[b].update(detections)
+            if first[j]:
+                self.graphs[b].reset(state, height, width)
+            else:
+                self.graphs[b].push(state, height, width)
+            nodes[j], mask[j], self.neighbours[b] = self.graphs[b].build(
+                state, self.ego.resolve(state), height, width
+            )
+            self.tracks[b] = state
+        return {"nodes": nodes.reshape(a * n, rows, size), "mask": mask.reshape(a * n, rows)}

@@ -1,0 +1,365 @@
+"""Train one baseline with parameter-shared PPO on a vmpe task.
+
+Example::
+
+    python -m baselines.train --task navigation --agents 3 --repr tracklets --arch gcn \\
+        --timesteps 300000 --seed 0 --out runs/nav_gcn
+
+Writes into ``--out``: ``config.json``; ``results.json`` and ``evaluations.csv`` (every
+evaluation, the final metric, wall time, agent-steps/s, seed, versions; updated as the run goes);
+TensorBoard logs in ``tb/`` (``tensorboard --logdir DIR/tb``); checkpoints in ``checkpoints/``;
+the final ``model.zip``. ``--resume`` continues the newest checkpoint of ``--out`` (the
+environments restart their episodes there, so a resumed run is not bit-identical to an
+uninterrupted one). The budget is in agent-steps (one per agent and env step); see
+``baselines.evaluation`` for the protocol and the reward convention.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import torch
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import VecEnv, VecMonitor, VecNormalize
+
+from baselines.checkpoints import (
+    CheckpointError,
+    check_spaces,
+    latest_checkpoint,
+    load_model,
+    load_normalizer,
+    load_state,
+    save_checkpoint,
+)
+from baselines.config import PPOConfig, TrainArgs, check_args, from_dict, to_dict
+from baselines.envs import EPISODE_STEPS, TASKS, make_vmpe_vec_env
+from baselines.evaluation import final_metric, model_act, summarize, team_returns
+from baselines.policies import make_model
+from baselines.results import command_line, read_json, versions, write_csv, write_json
+
+EVAL_SEED = 10_000
+"""Evaluation arena ``j`` of a run with seed ``s`` is seeded ``EVAL_SEED + 1000 * s + j``."""
+
+REWARD_CONVENTION = (
+    "mean over evaluation episodes of the episode reward as the paper reports it: the shared "
+    "team reward summed over the 25 steps and over the N agents (N x the team return, as PIC's "
+    "maddpg/eval.py sums reward_n); team_* fields count the team reward once"
+)
+
+
+def make_env(args: TrainArgs, num_arenas: int, seed: int | None) -> VecEnv:
+    """The representation's vector env of ``num_arenas`` arenas of the run's task."""
+    return make_vmpe_vec_env(
+        args.task,
+        num_arenas,
+        representation=args.repr,
+        N=args.agents,
+        seed=seed,
+        k=args.ppo.k,
+        history=args.ppo.history,
+        drop_rate=args.drop_rate,
+    )
+
+
+class ProtocolCallback(BaseCallback):
+    """Evaluates every ``eval_every`` training episodes, checkpoints, and keeps the record.
+
+    Args:
+        args: the run's arguments.
+        eval_env: a vector env with ``args.eval_episodes`` arenas.
+        run_dir: where results and checkpoints go.
+        normalizer: the training env's reward normaliser (saved with checkpoints).
+        state: the protocol's state to continue (``--resume``), else ``None``.
+    """
+
+    def __init__(
+        self,
+        args: TrainArgs,
+        eval_env: VecEnv,
+        run_dir: Path,
+        normalizer: VecNormalize | None,
+        state: dict[str, Any] | None = None,
+    ) -> None:
+        super().__init__()
+        self.args, self.eval_env, self.run_dir = args, eval_env, run_dir
+        self.normalizer = normalizer
+        self.eval_every = args.eval_every()
+        self.checkpoint_every = max(1, math.ceil(args.evaluations / max(1, args.checkpoints)))
+        state = state or {}
+        self.evaluations: list[dict[str, Any]] = list(state.get("evaluations", []))
+        self.next_eval: int = int(state.get("next_eval", self.eval_every))
+        self.wall_before: float = float(state.get("wall_time_s", 0.0))
+        self.eval_time: float = float(state.get("eval_time_s", 0.0))
+        self.started = time.perf_counter()
+        self.stopped_by_time = False
+
+    # ---------------------------------------------------------------------------- bookkeeping
+    def wall_time(self) -> float:
+        """Wall time of the run so far, earlier sessions (before ``--resume``) included."""
+        return self.wall_before + time.perf_counter() - self.started
+
+    def episodes(self) -> int:
+        """Training episodes finished so far (all arenas' episodes)."""
+        return self.num_timesteps // (self.args.agents * EPISODE_STEPS)
+
+    def state(self) -> dict[str, Any]:
+        """What ``--resume`` needs to continue the protocol."""
+        return {
+            "evaluations": self.evaluations,
+            "next_eval": self.next_eval,
+            "wall_time_s": self.wall_time(),
+            "eval_time_s": self.eval_time,
+            "num_timesteps": self.num_timesteps,
+        }
+
+    # ------------------------------------------------------------------------------- protocol
+    def evaluate(self) -> dict[str, Any]:
+        """Run the evaluation episodes now and record them."""
+        t0 = time.perf_counter()
+        seed = EVAL_SEED + 1000 * self.args.seed
+        team = team_returns(model_act(self.model), self.eval_env, self.args.agents, seed)
+        self.eval_time += time.perf_counter() - t0
+        row = {
+            "evaluation": len(self.evaluations) + 1,
+            "train_episodes": self.episodes(),
+            "agent_steps": int(self.num_timesteps),
+            "wall_time_s": round(self.wall_time(), 3),
+            **summarize(team, self.args.agents),
+        }
+        self.evaluations.append(row)
+        self.logger.record("eval/mean_reward", row["mean"])
+        self.logger.record("eval/team_return", row["team_mean"])
+        self.logger.record("eval/final_metric", final_metric(self.evaluations))
+        return row
+
+    def _on_step(self) -> bool:
+        if self.episodes() >= self.next_eval:
+            self.evaluate()
+            self.next_eval += self.eval_every
+            if len(self.evaluations) % self.checkpoint_every == 0:
+                save_checkpoint(self.run_dir, self.model, self.normalizer, self.state())
+            write_results(self.run_dir, self.args, self, status="running")
+        limit = self.args.max_minutes
+        if limit and self.wall_time() > 60.0 * limit:
+            self.stopped_by_time = True
+            return False
+        return True
+
+
+def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: str) -> dict:
+    """Write ``results.json`` and ``evaluations.csv``; return the results."""
+    steps = int(cb.num_timesteps)
+    train_time = max(cb.wall_time() - cb.eval_time, 1e-9)
+    results = {
+        "baseline": args.baseline,
+        "task": args.task,
+        "agents": args.agents,
+        "repr": args.repr,
+        "arch": args.arch,
+        "seed": args.seed,
+        "drop_rate": args.drop_rate,
+        "status": status,
+        "final_metric": final_metric(cb.evaluations),
+        "final_metric_team": final_metric(cb.evaluations, "team_mean"),
+        "final_metric_note": "mean of the last ten evaluations (the paper's protocol)",
+        "reward_convention": REWARD_CONVENTION,
+        "agent_steps": steps,
+        "train_episodes": cb.episodes(),
+        "eval_every_episodes": cb.eval_every,
+        "eval_episodes": args.eval_episodes,
+        "wall_time_s": round(cb.wall_time(), 3),
+        "eval_time_s": round(cb.eval_time, 3),
+        "agent_steps_per_s": round(steps / train_time, 1),
+        "evaluations": cb.evaluations,
+        "config": to_dict(args),
+        "versions": versions(),
+        "command": command_line(),
+    }
+    write_json(run_dir / "results.json", results)
+    write_csv(run_dir / "evaluations.csv", cb.evaluations)
+    return results
+
+
+def prepare_run_dir(args: TrainArgs, resume: bool) -> Path:
+    """Create ``--out``, or check that it holds this same run when resuming."""
+    run_dir = Path(args.out)
+    config_path = run_dir / "config.json"
+    if config_path.exists():
+        if not resume:
+            raise FileExistsError(
+                f"{run_dir} already holds a run; pass --resume to continue it, or choose "
+                f"another --out"
+            )
+        try:
+            old = from_dict(read_json(config_path))
+        except (ValueError, TypeError) as err:
+            raise CheckpointError(f"{config_path} is not a readable run config ({err})") from err
+        if old.identity() != args.identity():
+            diff = {
+                key: (old.identity()[key], value)
+                for key, value in args.identity().items()
+                if old.identity().get(key) != value
+            }
+            raise ValueError(
+                f"--resume: {run_dir} holds a different run; differing arguments "
+                f"(theirs, yours): {diff}. Use the same arguments or another --out"
+            )
+    run_dir.mkdir(parents=True, exist_ok=True)
+    write_json(config_path, to_dict(args))
+    return run_dir
+
+
+def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
+    """Train, evaluate by the protocol, checkpoint, and write the results; return them."""
+    check_args(args)
+    torch.set_num_threads(1)
+    run_dir = prepare_run_dir(args, resume)
+    folder = latest_checkpoint(run_dir) if resume else None
+
+    base = VecMonitor(make_env(args, args.ppo.num_arenas, seed=args.seed))
+    normalizer: VecNormalize | None = None
+    if folder is not None and (folder / "vecnormalize.pkl").exists():
+        normalizer = load_normalizer(folder, base)
+    elif args.ppo.normalize_reward:
+        normalizer = VecNormalize(base, norm_obs=False, norm_reward=True, gamma=args.ppo.gamma)
+    venv: VecEnv = normalizer if normalizer is not None else base
+    eval_env = make_env(args, args.eval_episodes, seed=None)
+
+    state = None
+    if folder is not None:
+        model: PPO = load_model(folder / "model.zip")
+        check_spaces(model, venv, folder / "model.zip")
+        model.set_env(venv)
+        model.tensorboard_log = str(run_dir / "tb")
+        state = load_state(folder)
+    else:
+        model = make_model(args.arch, venv, args.ppo, args.seed, str(run_dir / "tb"))
+    model.baselines_config = to_dict(args)
+
+    callback = ProtocolCallback(args, eval_env, run_dir, normalizer, state)
+    total = args.total_timesteps()
+    remaining = total - model.num_timesteps
+    if remaining > 0:
+        model.learn(
+            total_timesteps=remaining,
+            callback=callback,
+            progress_bar=args.progress,
+            reset_num_timesteps=folder is None,
+            tb_log_name="ppo",
+        )
+    last = callback.evaluations[-1]["agent_steps"] if callback.evaluations else -1
+    if last != model.num_timesteps:
+        callback.evaluate()  # the run ends between two scheduled evaluations
+    model.save(run_dir / "model.zip")
+    if normalizer is not None:
+        normalizer.save(str(run_dir / "vecnormalize.pkl"))
+    save_checkpoint(run_dir, model, normalizer, callback.state())
+    status = "stopped at --max-minutes" if callback.stopped_by_time else "done"
+    results = write_results(run_dir, args, callback, status=status)
+    venv.close()
+    eval_env.close()
+    return results
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command line of ``python -m baselines.train``."""
+    d = TrainArgs()
+    p = argparse.ArgumentParser(
+        prog="python -m baselines.train", description=__doc__.split("\n\n")[0]
+    )
+    p.add_argument("--task", choices=tuple(TASKS), default=d.task)
+    p.add_argument("--agents", type=int, default=d.agents, help="team size N")
+    p.add_argument("--repr", choices=("pixels", "segmentation", "tracklets"), default=d.repr)
+    p.add_argument("--arch", choices=("cnn", "mlp", "gcn"), default=d.arch)
+    p.add_argument("--timesteps", type=int, default=d.timesteps, help="budget in agent-steps")
+    p.add_argument("--seed", type=int, default=d.seed)
+    p.add_argument("--out", default=d.out, help="run directory")
+    p.add_argument(
+        "--drop-rate", type=float, default=d.drop_rate, help="detection drop rate (tracklets)"
+    )
+    p.add_argument("--evaluations", type=int, default=d.evaluations, help="evaluations per run")
+    p.add_argument("--eval-episodes", type=int, default=d.eval_episodes)
+    p.add_argument("--checkpoints", type=int, default=d.checkpoints)
+    p.add_argument(
+        "--max-minutes", type=float, default=d.max_minutes, help="wall-time cap (0: none)"
+    )
+    p.add_argument("--resume", action="store_true", help="continue the run in --out")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument(
+        "--ppo",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a PPOConfig field (experiments and tests only; the reproduction uses "
+        "the defaults for every representation)",
+    )
+    return p
+
+
+def parse_ppo_overrides(items: list[str]) -> PPOConfig:
+    """``["n_steps=50", ...]`` to a :class:`PPOConfig`, or a ``ValueError`` naming the fields."""
+    fields = {f.name: f for f in dataclasses.fields(PPOConfig)}
+    base = PPOConfig()
+    changes: dict[str, Any] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or key not in fields:
+            raise ValueError(f"--ppo {item!r}: use KEY=VALUE with KEY one of {tuple(fields)}")
+        current = getattr(base, key)
+        if isinstance(current, tuple):
+            changes[key] = tuple(int(v) for v in value.split(",") if v)
+        elif isinstance(current, bool):
+            changes[key] = value.lower() in ("1", "true", "yes")
+        else:
+            changes[key] = type(current)(value)
+    return dataclasses.replace(base, **changes)
+
+
+def args_from_cli(argv: list[str] | None = None) -> tuple[TrainArgs, bool]:
+    """Parse the command line into :class:`TrainArgs` and the ``--resume`` flag."""
+    ns = build_parser().parse_args(argv)
+    args = TrainArgs(
+        task=ns.task,
+        agents=ns.agents,
+        repr=ns.repr,
+        arch=ns.arch,
+        timesteps=ns.timesteps,
+        seed=ns.seed,
+        out=ns.out,
+        drop_rate=ns.drop_rate,
+        evaluations=ns.evaluations,
+        eval_episodes=ns.eval_episodes,
+        checkpoints=ns.checkpoints,
+        max_minutes=ns.max_minutes,
+        progress=not ns.no_progress,
+        ppo=parse_ppo_overrides(ns.ppo),
+    )
+    return args, ns.resume
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; prints a one-line summary and returns the exit status."""
+    try:
+        args, resume = args_from_cli(argv)
+        results = run(args, resume)
+    except (ValueError, FileExistsError, CheckpointError) as err:
+        print(f"baselines.train: error: {err}", file=sys.stderr)
+        return 2
+    print(
+        f"{results['baseline']} on {args.task} N={args.agents} seed={args.seed}: final metric "
+        f"{results['final_metric']:.1f} (paper convention), {results['agent_steps']} agent-steps "
+        f"in {results['wall_time_s']:.0f} s ({results['agent_steps_per_s']:.0f} agent-steps/s); "
+        f"results in {Path(args.out) / 'results.json'}"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
