@@ -12,6 +12,11 @@ from wrappers.palette import RGB, check_color, check_palette, check_separated
 
 _MAX_ROLES = 63  # role bits live in one uint64 per pixel; bit 63 is never used
 
+SPLIT_AREA_RATIO = 1.75
+"""A ``split`` role's blob is split above this many single-object areas. Two equal discs reach
+it when their centres are about 1.2 radii apart; closer pairs make a nearly round blob whose
+split axis would be a guess, so they stay one detection."""
+
 
 class ColorDetector:
     """Detect objects by colour thresholding and connected components.
@@ -34,6 +39,10 @@ class ColorDetector:
             pixels are background); ``None`` classifies every pixel.
         single: roles with at most one object each.
         connectivity: 4 or 8, the pixel neighbourhood that joins a blob.
+        split: ``{role: radius in pixels}`` for roles whose objects can overlap each other
+            (not ``single`` ones): a blob of such a role with more than ``SPLIT_AREA_RATIO`` times
+            the area of one disc of that radius is split, by k-means on its pixels, into as many
+            detections as the area ratio says (at least two). The tracker then keeps both identities.
     """
 
     def __init__(
@@ -45,6 +54,7 @@ class ColorDetector:
         background: Sequence[int] | None = (255, 255, 255),
         single: Collection[str] = (),
         connectivity: int = 8,
+        split: Mapping[str, float] | None = None,
     ) -> None:
         who = type(self).__name__
         colours = check_palette(who, palette)
@@ -68,6 +78,19 @@ class ColorDetector:
                 f"{who}: single names roles {unknown!r} that are not in the palette; "
                 f"allowed: {tuple(colours)!r}"
             )
+        split = {} if split is None else dict(split)
+        for role, radius in split.items():
+            if role not in colours or role in single:
+                raise ValueError(
+                    f"{who}: split names role {role!r}; allowed: palette roles not in single "
+                    f"{tuple(r for r in colours if r not in single)!r}"
+                )
+            if isinstance(radius, bool) or not isinstance(radius, (int, float, np.number)):
+                raise TypeError(f"{who}: split radius of {role!r} must be a number, got {radius!r}")
+            if not radius >= 1.0:
+                raise ValueError(
+                    f"{who}: split radius of {role!r} must be >= 1 pixel, got {radius!r}"
+                )
         check_separated(who, colours, int(tolerance))
         self.palette: dict[str, RGB] = colours
         self.roles: tuple[str, ...] = tuple(colours)
@@ -77,6 +100,14 @@ class ColorDetector:
         self.single: frozenset[str] = frozenset(single)
         self._single_class = np.array([False] + [r in self.single for r in self.roles])
         self._has_single = bool(self.single)
+        self.split: dict[str, float] = {r: float(v) for r, v in split.items()}
+        # Area of one object of each role (class id), and the area above which a blob is split.
+        self._unit_area = np.zeros(len(self.roles) + 1)
+        for role, radius in self.split.items():
+            self._unit_area[1 + self.roles.index(role)] = _disc_area(radius)
+        self._split_above = np.where(
+            self._unit_area > 0, SPLIT_AREA_RATIO * self._unit_area, np.inf
+        )
         self.background: RGB | None = None
         if background is not None:
             self.background = check_color(who, "background", background)
@@ -153,10 +184,37 @@ class ColorDetector:
         role = np.zeros(n, dtype=np.int64)
         role[comp] = cls
         keep = (area >= self.min_area) & (role > 0)
-        area = area[keep]
-        xy = np.stack((sum_x[keep], sum_y[keep]), axis=1)
-        xy /= area[:, None]
-        return Detections.trusted(xy, role[keep] - 1, self.roles)
+        xy = np.stack((sum_x, sum_y), axis=1)
+        xy /= np.maximum(area, 1)[:, None]
+        if self.split:
+            big = np.flatnonzero(keep & (area > self._split_above[role]))
+            if big.size:
+                return self._split_blobs(xy, role, keep, big, comp, x, y, area)
+        return Detections.trusted(xy[keep], role[keep] - 1, self.roles)
+
+    def _split_blobs(
+        self,
+        xy: np.ndarray,
+        role: np.ndarray,
+        keep: np.ndarray,
+        big: np.ndarray,
+        comp: np.ndarray,
+        x: np.ndarray,
+        y: np.ndarray,
+        area: np.ndarray,
+    ) -> Detections:
+        """Replace each oversized blob by as many detections as objects it holds (k-means)."""
+        keep = keep.copy()
+        keep[big] = False
+        parts_xy, parts_role = [xy[keep]], [role[keep]]
+        for c in big.tolist():
+            n_parts = max(2, int(round(area[c] / self._unit_area[role[c]])))
+            pixels = np.stack((x[comp == c], y[comp == c]), axis=1).astype(np.float64)
+            parts_xy.append(_kmeans(pixels, n_parts))
+            parts_role.append(np.full(n_parts, role[c]))
+        return Detections.trusted(
+            np.concatenate(parts_xy), np.concatenate(parts_role) - 1, self.roles
+        )
 
     def _components(
         self, idx: np.ndarray, cls: np.ndarray, height: int, width: int
@@ -190,6 +248,35 @@ class ColorDetector:
                 n += m
             comp[inside] = relabelled
         return comp, n
+
+
+def _disc_area(radius: float) -> float:
+    """Pixels whose centres lie within ``radius`` of a pixel centre (a typical disc)."""
+    r = int(np.ceil(radius))
+    grid = np.arange(-r, r + 1)
+    return float(np.count_nonzero(grid[:, None] ** 2 + grid[None, :] ** 2 <= radius**2))
+
+
+def _kmeans(points: np.ndarray, k: int, iterations: int = 10) -> np.ndarray:
+    """Centres of ``k`` clusters of ``points`` ``(n, 2)``, seeded along the principal axis."""
+    centre = points.mean(axis=0)
+    offsets = points - centre
+    _, _, vt = np.linalg.svd(offsets, full_matrices=False)
+    along = offsets @ vt[0]
+    quantiles = (np.arange(k) + 0.5) / k
+    centres = centre + np.quantile(along, quantiles)[:, None] * vt[0][None, :]
+    for _ in range(iterations):
+        nearest = np.argmin(((points[:, None, :] - centres[None]) ** 2).sum(-1), axis=1)
+        counts = np.bincount(nearest, minlength=k)
+        if np.any(counts == 0):
+            break
+        updated = np.stack(
+            [np.bincount(nearest, points[:, d], minlength=k) / counts for d in range(2)], axis=1
+        )
+        if np.allclose(updated, centres):
+            break
+        centres = updated
+    return centres
 
 
 def _check_image(who: str, image: object) -> None:
