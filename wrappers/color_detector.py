@@ -42,7 +42,8 @@ class ColorDetector:
         split: ``{role: radius in pixels}`` for roles whose objects can overlap each other
             (not ``single`` ones): a blob of such a role with more than ``SPLIT_AREA_RATIO`` times
             the area of one disc of that radius is split, by k-means on its pixels, into as many
-            detections as the area ratio says (at least two). The tracker then keeps both identities.
+            detections as the area ratio says (at least two), so the tracker keeps
+            both identities.
     """
 
     def __init__(
@@ -208,7 +209,7 @@ class ColorDetector:
         keep[big] = False
         parts_xy, parts_role = [xy[keep]], [role[keep]]
         for c in big.tolist():
-            n_parts = max(2, int(round(area[c] / self._unit_area[role[c]])))
+            n_parts = max(2, int(np.rint(area[c] / self._unit_area[role[c]])))
             pixels = np.stack((x[comp == c], y[comp == c]), axis=1).astype(np.float64)
             parts_xy.append(_kmeans(pixels, n_parts))
             parts_role.append(np.full(n_parts, role[c]))
