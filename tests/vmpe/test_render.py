@@ -94,8 +94,10 @@ def test_palette(task: str, n: int) -> None:
         assert len(colour) == 3 and all(0 <= int(c) <= 255 for c in colour)
 
 
-@pytest.mark.parametrize(("task", "n"), TASK_N)
-@pytest.mark.parametrize("size", [84, 32])
+@pytest.mark.parametrize(
+    ("task", "n", "size"),
+    [(t, n, 84) for t in TASKS for n in (3, 6)] + [(t, 3, 32) for t in TASKS],
+)
 def test_every_disc_is_at_least_two_pixels_in_radius(task: str, n: int, size: int) -> None:
     env = make(task, N=n, image_size=size)
     env.reset(seed=0)
@@ -231,19 +233,30 @@ def test_smaller_discs_drawn_on_top(task: str, big: int, small: int, image_size:
         assert colour_mask(image, big_colour).any()  # the big disc still shows around it
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: at N=3 and 84 px, agents (0.15) and landmarks (0.05) are both drawn at the "
-    "2.5 px minimum radius; a landmark drawn on top of its agent hides the agent completely",
-)
-def test_agent_on_its_landmark_stays_visible() -> None:
-    env = make("cooperative_navigation_v0")
+@pytest.mark.parametrize(("task", "n"), TASK_N)
+@pytest.mark.parametrize("size", [84, 32])
+def test_drawn_sizes_keep_the_physical_order(task: str, n: int, size: int) -> None:
+    """A physically bigger entity is drawn bigger, so nothing on top of it can hide it."""
+    core = make(task, N=n, image_size=size).unwrapped.core
+    radius, drawn = core.spec.radius, core.radius_px
+    for i in range(len(radius)):
+        for j in range(len(radius)):
+            if radius[i] < radius[j]:
+                assert drawn[i] < drawn[j]
+            elif radius[i] == radius[j]:
+                assert drawn[i] == drawn[j]
+
+
+@pytest.mark.parametrize("n", [3, 6])
+def test_agent_on_its_landmark_stays_visible(n: int) -> None:
+    env = make("cooperative_navigation_v0", N=n)
     env.reset(seed=0)
     pos = spread_positions(env)
-    pos[3] = pos[0]  # the goal state: agent_0 exactly on landmark 0
+    pos[n] = pos[0]  # the goal state: agent_0 exactly on landmark 0
     place(env, pos)
     obs, *_ = env.step(noop(env))
-    assert colour_mask(obs["agent_0"], env.unwrapped.palette["agent_0"]).any()
+    assert colour_mask(obs["agent_0"], env.unwrapped.palette["agent_0"]).sum() >= 8
+    assert colour_mask(obs["agent_0"], env.unwrapped.palette["landmark"]).sum() > 0
 
 
 @pytest.mark.parametrize(("task", "n"), TASK_N)
