@@ -331,3 +331,38 @@ def test_human_mode_rectangular_window() -> None:
     env.reset(seed=0)
     assert pygame.display.get_surface().get_size() == (512, 341)
     env.close()
+
+
+@pytest.mark.parametrize("task", TASKS)
+@pytest.mark.parametrize("offset_px", [0.3, 2.0, 4.0, 10.0])
+def test_visible_flag_near_the_edge(task: str, offset_px: float) -> None:
+    """Centre inside the image, just by the left edge: visible and drawn."""
+    env = make(task)
+    env.reset(seed=0)
+    camera = env.unwrapped.camera
+    pos = spread_positions(env)
+    pos[0] = [-camera.half_extent + offset_px / camera.scale, 0.0]  # offset_px from the edge
+    place(env, pos)
+    obs, _, _, _, infos = env.step(noop(env))
+    assert infos["agent_0"]["objects"]["visible"][0]
+    assert colour_mask(obs["agent_0"], env.unwrapped.palette["agent_0"]).any()
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="BUG: vmpe/render.py Camera.visible flags only the centre (inside the image or "
+    "not), while DiscRenderer still draws the part of a disc whose centre is just outside: "
+    "an agent 1.5 px beyond the left edge shows ~18 pixels yet infos say visible=False, so "
+    "ground truth and image disagree (either skip drawing such discs or flag them visible)",
+)
+@pytest.mark.parametrize("task", TASKS)
+def test_visible_flag_agrees_with_the_image_past_the_edge(task: str) -> None:
+    env = make(task)
+    env.reset(seed=0)
+    camera = env.unwrapped.camera
+    pos = spread_positions(env)
+    pos[0] = [-camera.half_extent - 1.0 / camera.scale, 0.0]  # centre at x = -1.5 px
+    place(env, pos)
+    obs, _, _, _, infos = env.step(noop(env))
+    drawn = colour_mask(obs["agent_0"], env.unwrapped.palette["agent_0"]).any()
+    assert bool(infos["agent_0"]["objects"]["visible"][0]) == drawn

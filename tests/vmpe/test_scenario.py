@@ -222,3 +222,42 @@ def test_numpy_integer_team_size() -> None:
     env.reset(seed=0)
     env.step(noop(env))
     assert env.possible_agents == [f"agent_{i}" for i in range(4)]
+
+
+@pytest.mark.parametrize(
+    ("task", "n", "half_extent"),
+    [
+        ("cooperative_navigation_v0", 3, 1.1 * 3.0 + 0.15),
+        ("cooperative_navigation_v0", 6, 1.1 * 1.5 + 0.15),
+        ("prey_predator_v0", 3, 1.1 * 1.0 + 0.2),
+        ("prey_predator_v0", 6, 1.1 * 1.5 + 0.2),
+        ("cooperative_push_v0", 3, 1.2),
+        ("cooperative_push_v0", 6, 1.2),
+    ],
+)
+def test_camera_extent_as_in_the_card(task: str, n: int, half_extent: float) -> None:
+    camera = make(task, N=n).unwrapped.camera
+    assert camera.half_extent == pytest.approx(half_extent, rel=1e-12)
+    assert (camera.height, camera.width) == (84, 84)
+    assert camera.scale == pytest.approx(84 / (2 * half_extent), rel=1e-12)
+
+
+def test_navigation_drawn_radii_as_in_the_card() -> None:
+    """The card: at 84 px, agents are drawn 3.5 px and landmarks 2.5 px in radius."""
+    core = make("cooperative_navigation_v0").unwrapped.core
+    np.testing.assert_array_equal(core.radius_px, [3.5] * 3 + [2.5] * 3)
+
+
+@pytest.mark.parametrize("task", TASKS)
+@pytest.mark.parametrize("size", [32, 84, 256])
+def test_drawn_radius_rule(task: str, size: int) -> None:
+    """True radius in pixels, at least 2.5 px, each larger size at least 1 px above the next."""
+    core = make(task, image_size=size).unwrapped.core
+    radius, drawn = core.spec.radius, core.radius_px
+    sizes = np.unique(radius)
+    previous = -np.inf
+    for r in sizes:
+        d = drawn[radius == r]
+        assert np.all(d == d[0])
+        assert d[0] >= max(r * core.camera.scale, 2.5, previous + 1.0) - 1e-12
+        previous = d[0]
