@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from vmpe_testing import MODULES, TASKS, make, noop, seeded_actions
+from vmpe_testing import MODULES, TASKS, make, noop, place, seeded_actions
 
 from vmpe.scenario import preset
 
@@ -261,3 +261,30 @@ def test_drawn_radius_rule(task: str, size: int) -> None:
         assert np.all(d == d[0])
         assert d[0] >= max(r * core.camera.scale, 2.5, previous + 1.0) - 1e-12
         previous = d[0]
+
+
+@pytest.mark.parametrize("n", [3, 6])
+def test_escaping_prey_stay_in_view(n: int) -> None:
+    """The scripted prey keep near the arena: over long episodes they never leave the view."""
+    env = make("prey_predator_v0", N=n, max_cycles=200)
+    core = env.unwrapped.core
+    for seed in range(4):
+        env.reset(seed=seed)
+        rng = np.random.default_rng(seed)
+        while env.agents:
+            _, _, _, _, infos = env.step(seeded_actions(env, rng))
+            prey = np.asarray(infos["agent_0"]["objects"]["role"]) == "prey"
+            assert infos["agent_0"]["objects"]["visible"][prey].all()
+        assert np.abs(core.pos[0, n : n + n // 3]).max() < core.camera.half_extent
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_prey_flee_the_nearest_predator(seed: int) -> None:
+    env = make("prey_predator_v0")
+    env.reset(seed=seed)
+    # prey at the centre, one predator just left of it, the others and the obstacles far away
+    pos = np.array([[-0.3, 0.0], [-0.9, 0.9], [-0.9, -0.9], [0.0, 0.0], [0.9, 0.9], [0.9, -0.9]])
+    place(env, pos)
+    env.step(noop(env))
+    prey_vel = env.unwrapped.core.vel[0, 3]
+    assert prey_vel[0] > 0.2  # 4.0 * 0.1 at most: it accelerates away (to the right)
