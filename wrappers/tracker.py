@@ -140,8 +140,11 @@ def update_tracks(
         diff = origin[:, None, :] - detections.xy[None, :, :]
         block = np.einsum("tmk,tmk->tm", diff, diff)
         block += role_cost[state.role[:, None], detections.roles[None, :]]
-        if not state.born.all():
-            block[~state.born] = role_cost.max() if birth_cost is None else birth_cost
+        unborn = np.flatnonzero(~state.born)
+        if unborn.size:
+            base = role_cost.max() if birth_cost is None else birth_cost
+            # A tiny rising cost, so that the earliest unborn track is born first.
+            block[unborn] = (base + 1e-3 * np.arange(unborn.size))[:, None]
         cost[:t, :m] = block
     _, cols = linear_sum_assignment(cost)
     # rows is 0..size-1 in order, so cols[:t] is each track's column.

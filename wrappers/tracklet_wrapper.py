@@ -131,8 +131,8 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
                 )
             else:
                 space = spaces.Box(
-                    np.tile(np.append(low, 0.0), (rows, 1)),
-                    np.tile(np.append(high, 1.0), (rows, 1)),
+                    np.tile(np.append(low, np.float32(0.0)), (rows, 1)),
+                    np.tile(np.append(high, np.float32(1.0)), (rows, 1)),
                     dtype=np.float32,
                 )
             self._observation_spaces[agent] = space

@@ -1,0 +1,157 @@
+"""ColorDetector on synthetic frames drawn by the vmpe rules."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from wrappers_testing import PALETTE, draw_scene
+
+from wrappers import ColorDetector, Detections
+
+AGENT, LANDMARK = PALETTE["agent_0"], PALETTE["landmark"]
+
+
+def nearest_error(detections: Detections, centres: np.ndarray) -> np.ndarray:
+    dist = np.linalg.norm(detections.xy[:, None] - centres[None], axis=-1)
+    return dist.min(axis=0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_separate_discs_give_one_detection_each_at_their_centre(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    # Sub-pixel centres on a jittered grid, so discs never touch.
+    grid = np.array([[x, y] for x in (12, 30, 48, 66) for y in (12, 40, 68)], dtype=float)
+    centres = grid + rng.uniform(-3, 3, grid.shape)
+    radii = rng.uniform(2.0, 5.0, len(grid))
+    names = list(PALETTE)
+    roles = rng.integers(0, len(names), len(grid))
+    image = draw_scene(centres, radii, [PALETTE[names[r]] for r in roles])
+    detections = ColorDetector(PALETTE)(image)
+    assert len(detections) == len(grid)
+    dist = np.linalg.norm(detections.xy[:, None] - centres[None], axis=-1)
+    match = dist.argmin(axis=1)
+    assert sorted(match.tolist()) == list(range(len(grid)))
+    # A small disc's lattice points are an uneven sample of it: up to ~0.4 px off centre.
+    assert dist.min(axis=1).max() < 0.5
+    assert [names[r] for r in roles[match]] == list(detections.labels)
+
+
+def test_touching_discs_of_different_roles_stay_apart() -> None:
+    centres = np.array([[40.0, 40.0], [45.5, 40.0]])
+    image = draw_scene(centres, [3.5, 2.5], [AGENT, LANDMARK])
+    d = ColorDetector(PALETTE)(image)
+    assert sorted(d.labels) == ["agent_0", "landmark"]
+
+
+def test_two_landmarks_joined_only_through_an_agent_are_two_detections() -> None:
+    # Both landmarks touch the agent's disc but not each other.
+    centres = np.array([[40.0, 40.0], [35.0, 40.0], [45.0, 40.0]])
+    image = draw_scene(centres, [3.5, 2.5, 2.5], [AGENT, LANDMARK, LANDMARK])
+    for detector in (ColorDetector(PALETTE), ColorDetector(PALETTE, single=["agent_0"])):
+        d = detector(image)
+        assert sorted(d.labels) == ["agent_0", "landmark", "landmark"]
+        lm = d.xy[np.array(d.labels) == "landmark"]
+        assert np.sort(lm[:, 0]).tolist() == pytest.approx([35.0, 45.0], abs=0.6)
+
+
+def test_overlapping_discs_of_one_role_are_one_honest_detection() -> None:
+    centres = np.array([[30.0, 30.0], [33.0, 30.0]])
+    image = draw_scene(centres, [2.5, 2.5], [LANDMARK, LANDMARK])
+    d = ColorDetector(PALETTE)(image)
+    assert d.labels == ("landmark",)
+    assert d.xy[0] == pytest.approx([31.5, 30.0], abs=0.2)
+
+
+def test_split_separates_two_overlapping_discs_of_a_split_role() -> None:
+    centres = np.array([[30.0, 30.0], [34.0, 31.0]])
+    image = draw_scene(centres, [2.5, 2.5], [LANDMARK, LANDMARK])
+    d = ColorDetector(PALETTE, split={"landmark": 2.5})(image)
+    assert d.labels == ("landmark", "landmark")
+    assert nearest_error(d, centres).max() < 0.8
+    # Nearly concentric discs make a round blob: it stays one detection.
+    image = draw_scene(np.array([[30.0, 30.0], [30.8, 30.0]]), [2.5, 2.5], [LANDMARK] * 2)
+    assert len(ColorDetector(PALETTE, split={"landmark": 2.5})(image)) == 1
+
+
+def test_single_role_cut_in_two_by_occluders_is_one_detection() -> None:
+    # Two landmarks drawn over the agent's middle cut it into a left and a right part.
+    centres = np.array([[40.0, 40.0], [40.0, 37.0], [40.0, 42.0]])
+    image = draw_scene(centres, [4.0, 2.6, 2.6], [AGENT, LANDMARK, LANDMARK])
+    assert ColorDetector(PALETTE)(image).labels.count("agent_0") == 2
+    d = ColorDetector(PALETTE, single=["agent_0"])(image)
+    assert d.labels.count("agent_0") == 1
+    assert d.xy[d.labels.index("agent_0")] == pytest.approx([40.0, 40.0], abs=0.3)
+
+
+def test_tolerance_reads_anti_aliased_discs() -> None:
+    # Draw at 4x and shrink with area averaging: edges become blends with the background.
+    centres = np.array([[20.3, 30.6], [60.2, 50.1]])
+    big = draw_scene(centres * 4 + 1.5, [14.0, 10.0], [AGENT, LANDMARK], size=(336, 336))
+    image = cv2.resize(big, (84, 84), interpolation=cv2.INTER_AREA)
+    for tolerance in (0, 20):
+        d = ColorDetector(PALETTE, tolerance=tolerance)(image)
+        assert sorted(d.labels) == ["agent_0", "landmark"]
+        assert nearest_error(d, centres).max() < 0.3
+
+
+def test_min_area_drops_specks() -> None:
+    image = draw_scene(np.array([[20.0, 20.0]]), [3.0], [AGENT])
+    image[70, 70] = LANDMARK
+    assert sorted(ColorDetector(PALETTE)(image).labels) == ["agent_0", "landmark"]
+    assert ColorDetector(PALETTE, min_area=3)(image).labels == ("agent_0",)
+
+
+def test_empty_frame_and_no_background_mode() -> None:
+    blank = np.full((84, 84, 3), 255, np.uint8)
+    assert len(ColorDetector(PALETTE)(blank)) == 0
+    image = draw_scene(np.array([[20.0, 20.0], [50.0, 60.0]]), [3.0, 2.5], [AGENT, LANDMARK])
+    a = ColorDetector(PALETTE)(image)
+    b = ColorDetector(PALETTE, background=None)(image)
+    assert a.labels == b.labels and np.allclose(a.xy, b.xy)
+
+
+def test_classify_gives_palette_class_ids() -> None:
+    image = draw_scene(np.array([[20.0, 20.0]]), [3.0], [PALETTE["agent_2"]])
+    labels = ColorDetector(PALETTE).classify(image)
+    assert labels.shape == (84, 84) and labels.dtype == np.uint8
+    assert set(np.unique(labels).tolist()) == {0, 3}
+    assert labels[20, 20] == 3 and labels[0, 0] == 0
+
+
+@pytest.mark.parametrize(
+    ("palette", "kwargs", "error", "match"),
+    [
+        ([("a", (1, 2, 3))], {}, TypeError, "ColorDetector: palette must be a mapping"),
+        ({}, {}, ValueError, "palette is empty"),
+        ({"a": (300, 0, 0)}, {}, ValueError, "colour of 'a' is \\(300, 0, 0\\).*0..255"),
+        ({"a": (1, 2)}, {}, ValueError, "colour of 'a'"),
+        ({"a": "red"}, {}, ValueError, "colour of 'a'"),
+        ({1: (0, 0, 0)}, {}, TypeError, "keys must be non-empty str"),
+        ({"a": (10, 10, 10), "b": (14, 10, 10)}, {"tolerance": 2}, ValueError, "ambiguous"),
+        ({"a": (250, 250, 250)}, {"tolerance": 5}, ValueError, "'background'"),
+        ({"a": (0, 0, 0)}, {"tolerance": 200}, ValueError, "tolerance must be an int in 0..127"),
+        ({"a": (0, 0, 0)}, {"tolerance": 1.5}, TypeError, "tolerance"),
+        ({"a": (0, 0, 0)}, {"min_area": 0}, ValueError, "min_area"),
+        ({"a": (0, 0, 0)}, {"connectivity": 6}, ValueError, "connectivity must be 4 or 8"),
+        ({"a": (0, 0, 0)}, {"single": ["b"]}, ValueError, "single names roles \\['b'\\]"),
+        ({"a": (0, 0, 0)}, {"single": "a"}, TypeError, "single must be a collection"),
+        ({"a": (0, 0, 0)}, {"split": {"b": 2.0}}, ValueError, "split names role 'b'"),
+        ({"a": (0, 0, 0)}, {"split": {"a": 0.5}}, ValueError, ">= 1 pixel"),
+    ],
+)
+def test_bad_construction_is_named(palette: object, kwargs: dict, error: type, match: str) -> None:
+    with pytest.raises(error, match=match):
+        ColorDetector(palette, **kwargs)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    "image",
+    [np.zeros((84, 84), np.uint8), np.zeros((84, 84, 4), np.uint8), np.zeros((8, 8, 3)), [1]],
+)
+def test_bad_images_are_named(image: object) -> None:
+    with pytest.raises(TypeError, match="ColorDetector: image must"):
+        ColorDetector(PALETTE)(image)  # type: ignore[arg-type]

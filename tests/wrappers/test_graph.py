@@ -1,0 +1,120 @@
+"""Per-agent K-nearest graphs of tracklets: node order, features, padding, history."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wrappers import Detections, Tracker, TrackletGraphs, init_tracks
+
+ROLES = ("agent_0", "agent_1", "landmark")
+
+
+def state_of(xy: list, roles: list[int], n_tracks: int | None = None):
+    d = Detections(np.asarray(xy, float), np.asarray(roles, np.int64), ROLES)
+    return init_tracks(d, n_tracks)
+
+
+def make(k: int = 3, history: int = 2) -> TrackletGraphs:
+    return TrackletGraphs(ROLES, ("agent_0", "agent_1"), k=k, history=history)
+
+
+def frame(nodes: np.ndarray, graphs: TrackletGraphs, t: int = 0) -> dict[str, np.ndarray]:
+    """Split a node's features of frame ``t-t`` into named parts."""
+    f = nodes[..., t * graphs.frame_size : (t + 1) * graphs.frame_size]
+    c = len(graphs.categories)
+    return {
+        "cat": f[..., :c],
+        "xy": f[..., c : c + 2],
+        "edges": f[..., c + 2 : c + 6],
+        "seen": f[..., c + 6],
+    }
+
+
+def test_own_node_first_then_nearest_with_self_teammate_and_role_columns() -> None:
+    graphs = make(k=3)
+    assert graphs.categories == ("self", "teammate", "landmark")
+    state = state_of([[10, 10], [40, 10], [12, 10], [80, 80]], [0, 1, 2, 2])
+    graphs.reset(state, 84, 84)
+    nodes, mask, index = graphs.build(state, np.array([0, 1]), 84, 84)
+    assert nodes.shape == (2, 4, graphs.node_size) and graphs.node_size == 2 * 10
+    assert index.tolist() == [[0, 2, 1, 3], [1, 2, 0, 3]]
+    assert mask.tolist() == [[1, 1, 1, 1], [1, 1, 1, 1]]
+    cat = frame(nodes, graphs)["cat"]
+    assert cat[0].tolist() == [[1, 0, 0], [0, 0, 1], [0, 1, 0], [0, 0, 1]]
+    assert cat[1].tolist() == [[1, 0, 0], [0, 0, 1], [0, 1, 0], [0, 0, 1]]
+
+
+def test_coordinates_and_edge_distances_are_normalised() -> None:
+    graphs = make(k=1, history=1)
+    state = state_of([[0, 0], [83, 41.5]], [0, 2])
+    graphs.reset(state, 84, 84)
+    nodes, _, _ = graphs.build(state, np.array([0, -1]), 84, 84)
+    parts = frame(nodes, graphs)
+    assert parts["xy"][0, 0].tolist() == [-1, -1]
+    assert parts["xy"][0, 1].tolist() == [1, 0]
+    assert parts["edges"][0, 0].tolist() == [0, 1, 0, 1]
+    assert parts["edges"][0, 1].tolist() == [1, 0, 0.5, 0.5]
+    low, high = graphs.low_high()
+    assert np.all(nodes[mask_rows(nodes)] >= low) and np.all(nodes[mask_rows(nodes)] <= high)
+
+
+def mask_rows(nodes: np.ndarray) -> np.ndarray:
+    return np.abs(nodes).sum(-1) > 0
+
+
+def test_padding_when_fewer_objects_than_k() -> None:
+    graphs = make(k=4)
+    state = state_of([[10, 10], [20, 10]], [0, 2])
+    graphs.reset(state, 84, 84)
+    nodes, mask, index = graphs.build(state, np.array([0, -1]), 84, 84)
+    assert mask[0].tolist() == [1, 1, 0, 0, 0]
+    assert index[0].tolist() == [0, 1, -1, -1, -1]
+    assert not nodes[0, 2:].any()
+    # An agent whose own track is unknown: a padding row first, then the nearest to the centre.
+    assert mask[1].tolist() == [0, 1, 1, 0, 0]
+    assert index[1].tolist() == [-1, 1, 0, -1, -1]
+    assert frame(nodes, graphs)["cat"][1, 1:3, 0].tolist() == [0, 0]
+
+
+def test_unborn_tracks_are_not_neighbours() -> None:
+    graphs = make(k=3)
+    state = state_of([[10, 10]], [0], n_tracks=3)
+    graphs.reset(state, 84, 84)
+    _, mask, index = graphs.build(state, np.array([0, -1]), 84, 84)
+    assert index[0].tolist() == [0, -1, -1, -1] and mask[0].sum() == 1
+
+
+def test_history_is_most_recent_first_and_starts_with_copies() -> None:
+    graphs = make(k=1, history=3)
+    tracker = Tracker()
+    xs = [10.0, 20.0, 30.0]
+    for i, x in enumerate(xs):
+        d = Detections(np.array([[x, 10.0], [60.0, 60.0]]), np.array([0, 2]), ROLES)
+        state = tracker.update(d)
+        if i == 0:
+            graphs.reset(state, 84, 84)
+            nodes, _, _ = graphs.build(state, np.array([0, -1]), 84, 84)
+            first = [frame(nodes, graphs, t)["xy"][0, 0, 0] for t in range(3)]
+            assert first == [frame(nodes, graphs, 0)["xy"][0, 0, 0]] * 3
+        else:
+            graphs.push(state, 84, 84)
+    nodes, _, _ = graphs.build(state, np.array([0, -1]), 84, 84)
+    got = [frame(nodes, graphs, t)["xy"][0, 0, 0] for t in range(3)]
+    assert np.allclose(got, [2 * x / 83 - 1 for x in reversed(xs)])
+    names = graphs.feature_names()
+    assert len(names) == graphs.node_size
+    assert names[0] == "self@t-0" and names[graphs.frame_size] == "self@t-1"
+
+
+def test_seen_flag_follows_the_tracker() -> None:
+    graphs = make(k=1, history=2)
+    tracker = Tracker()
+    state = tracker.update(
+        Detections(np.array([[10.0, 10.0], [30.0, 10.0]]), np.array([0, 2]), ROLES)
+    )
+    graphs.reset(state, 84, 84)
+    state = tracker.update(Detections(np.array([[11.0, 10.0]]), np.array([0]), ROLES))
+    graphs.push(state, 84, 84)
+    nodes, _, _ = graphs.build(state, np.array([0, -1]), 84, 84)
+    assert frame(nodes, graphs, 0)["seen"][0].tolist() == [1, 0]
+    assert frame(nodes, graphs, 1)["seen"][0].tolist() == [1, 1]

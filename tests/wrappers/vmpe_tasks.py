@@ -1,0 +1,13 @@
+"""The vmpe tasks as the wrappers tests see them: through the documented contract only."""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+TASKS = ("cooperative_navigation_v0", "prey_predator_v0", "cooperative_push_v0")
+
+
+def make_task(task: str, **kwargs: Any) -> Any:
+    """``vmpe.<task>.parallel_env(**kwargs)``."""
+    return importlib.import_module(f"vmpe.{task}").parallel_env(**kwargs)
