@@ -117,8 +117,12 @@ def check_spaces(model: PPO, env: VecEnv, path: Path | str) -> None:
 
 
 def _short(space: Any) -> str:
+    subspaces = getattr(space, "spaces", None)
+    if isinstance(subspaces, dict):
+        inner = ", ".join(f"{k}={_short(v)}" for k, v in subspaces.items())
+        return f"Dict({inner})"
     text = str(space)
-    return text if len(text) < 160 else f"{type(space).__name__} of shape {space.shape}"
+    return text if len(text) < 100 else f"{type(space).__name__} of shape {space.shape}"
 
 
 def load_normalizer(folder: Path, venv: VecEnv) -> VecNormalize:

@@ -177,6 +177,10 @@ class TrackletVecEnv(_ArenaVecEnv):
     ``wrappers.SemanticTrackletWrapper`` does for one env; arena ``b`` of a vector env seeded
     with ``s`` matches that wrapper over ``parallel_env`` reset with ``seed=s + b`` (tested).
 
+    After each step, ``tracks[b]``, ``trails[b]`` (the last ``history`` track positions, most
+    recent first), ``ego_tracks[b]`` and ``neighbours[b]`` (each agent's node tracks) describe
+    arena ``b``, for ``wrappers.draw_tracks``.
+
     Args:
         venv: a ``vmpe.vector_env`` with RGB observations.
         k: neighbours per agent besides itself.
@@ -209,6 +213,8 @@ class TrackletVecEnv(_ArenaVecEnv):
         self.k, self.history, self.drop_rate = int(k), int(history), float(drop_rate)
         self._rngs = [np.random.default_rng() for _ in range(venv.num_arenas)]
         self.tracks: list[Any] = [None] * venv.num_arenas
+        self.trails: list[list[np.ndarray]] = [[] for _ in range(venv.num_arenas)]
+        self.ego_tracks = np.full((venv.num_arenas, self.num_agents), -1, dtype=np.int64)
         self.neighbours = np.full((venv.num_arenas, self.num_agents, rows), -1, dtype=np.int64)
 
     def seed(self, seed: int | None = None) -> Any:
@@ -236,8 +242,8 @@ class TrackletVecEnv(_ArenaVecEnv):
                 self.graphs[b].reset(state, height, width)
             else:
                 self.graphs[b].push(state, height, width)
-            nodes[j], mask[j], self.neighbours[b] = self.graphs[b].build(
-                state, self.ego.resolve(state), height, width
-            )
-            self.tracks[b] = state
+            ego = self.ego.resolve(state)
+            nodes[j], mask[j], self.neighbours[b] = self.graphs[b].build(state, ego, height, width)
+            self.tracks[b], self.ego_tracks[b] = state, ego
+            self.trails[b] = [state.xy, *([] if first[j] else self.trails[b][: self.history - 1])]
         return {"nodes": nodes.reshape(a * n, rows, size), "mask": mask.reshape(a * n, rows)}

@@ -73,5 +73,9 @@ def write_csv(path: str | Path, rows: list[dict[str, Any]]) -> None:
 
 
 def command_line() -> str:
-    """The command that started this process."""
-    return " ".join([Path(sys.executable).name, *sys.argv])
+    """The command that started this process (``python -m baselines.X ...`` for our CLIs)."""
+    argv = list(sys.argv)
+    script = Path(argv[0]) if argv else Path()
+    if script.suffix == ".py" and script.parent.name == "baselines":
+        argv[0:1] = ["-m", f"baselines.{script.stem}"]
+    return " ".join(["python", *argv])

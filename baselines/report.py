@@ -1,0 +1,143 @@
+"""Markdown tables (the paper's Table I and II layouts) and training-curve figures of a study."""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from baselines.config import BASELINES
+from baselines.paper import TABLE1, TABLE1_COLUMNS, TABLE2, TASK_TITLES
+
+Key = tuple[str, int]
+
+
+def _fmt(mean: float, spread: float, digits: int = 1) -> str:
+    return f"{mean:.{digits}f} ± {spread:.{digits}f}"
+
+
+def group(results: Iterable[dict[str, Any]]) -> dict[tuple[str, str, int, float], list[dict]]:
+    """Results by (baseline, task, N, drop rate), over seeds."""
+    out: dict[tuple[str, str, int, float], list[dict]] = defaultdict(list)
+    for r in results:
+        out[(r["baseline"], r["task"], r["agents"], float(r["drop_rate"]))].append(r)
+    return out
+
+
+def seed_stats(runs: list[dict[str, Any]]) -> tuple[float, float]:
+    """Mean and std over seeds of the final metric."""
+    finals = np.array([r["final_metric"] for r in runs], dtype=np.float64)
+    return float(finals.mean()), float(finals.std())
+
+
+def table1(results: list[dict[str, Any]]) -> str:
+    """Table I layout: rows = baselines, columns = (task, N); each cell ours, then the paper's."""
+    groups = group(results)
+    head = ["Inter. Rep.", "Arch."]
+    for task, n in TABLE1_COLUMNS:
+        head.append(f"{TASK_TITLES[task].removeprefix('Visual ')} N={n}: ours / paper")
+    head.append("train agent-steps/s (ours)")
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for (rep, arch), name in BASELINES.items():
+        cells = [{"pixels": "None"}.get(rep, rep.capitalize()), arch.upper()]
+        speeds = []
+        for task, n in TABLE1_COLUMNS:
+            runs = groups.get((name, task, n, 0.0), [])
+            paper = _fmt(*TABLE1[name][(task, n)])
+            if runs:
+                cells.append(f"**{_fmt(*seed_stats(runs))}** / {paper}")
+                speeds += [r["agent_steps_per_s"] for r in runs]
+            else:
+                cells.append(f"— / {paper}")
+        cells.append(f"{np.mean(speeds):,.0f}" if speeds else "—")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def table2(results: list[dict[str, Any]], rates: Iterable[float] = (0.0, 0.1, 0.2, 0.4)) -> str:
+    """Table II layout: rows = (task, N), columns = drop rates; Tracklets+GCN, ours / paper."""
+    groups = group(results)
+    rates = tuple(rates)
+    head = ["Dropout rate", *[f"{round(100 * r)}%: ours / paper" for r in rates]]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for (task, n), paper in TABLE2.items():
+        cells = [f"{TASK_TITLES[task]} (N={n})"]
+        for rate in rates:
+            runs = groups.get(("Tracklets+GCN", task, n, rate), [])
+            ref = _fmt(*paper[rate], digits=1) if rate in paper else "—"
+            cells.append(f"**{_fmt(*seed_stats(runs))}** / {ref}" if runs else f"— / {ref}")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def claims(results: list[dict[str, Any]]) -> list[str]:
+    """The issue's acceptance checks, one line each, with the numbers."""
+    groups = group(results)
+    out = []
+    for task, n in TABLE1_COLUMNS:
+        gcn = groups.get(("Tracklets+GCN", task, n, 0.0))
+        if not gcn:
+            continue
+        g_mean, g_std = seed_stats(gcn)
+        for other in ("None+CNN", "Segmentation+CNN", "Tracklets+MLP"):
+            runs = groups.get((other, task, n, 0.0))
+            if not runs:
+                continue
+            o_mean, o_std = seed_stats(runs)
+            gap, spread = g_mean - o_mean, max(g_std, o_std)
+            if other == "Tracklets+MLP":
+                verdict = "holds" if gap >= 0 else "does NOT hold"
+                claim = "GCN >= MLP"
+            else:
+                verdict = "holds" if gap > spread else "does NOT hold"
+                claim = f"GCN beats {other} by more than the seed spread"
+            out.append(
+                f"- {task} N={n}: {claim}: {verdict} (GCN {g_mean:.1f} ± {g_std:.1f}, "
+                f"{other} {o_mean:.1f} ± {o_std:.1f}, gap {gap:+.1f}, spread {spread:.1f})"
+            )
+    return out
+
+
+def curves_png(results: list[dict[str, Any]], path: str | Path) -> Path:
+    """Evaluation reward vs agent-steps: mean over seeds and the min-max band, per study cell."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    groups = group(results)
+    panels = sorted({(task, n) for (_, task, n, rate) in groups if rate == 0.0})
+    dropout = sorted({(task, n) for (_, task, n, rate) in groups if rate > 0.0})
+    items = [(task, n, False) for task, n in panels] + [(task, n, True) for task, n in dropout]
+    cols = min(3, max(1, len(items)))
+    rows = -(-len(items) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 3.6 * rows), squeeze=False)
+    for ax, (task, n, is_drop) in zip(axes.flat, items, strict=False):
+        for (name, t, k, rate), runs in sorted(groups.items()):
+            if (t, k) != (task, n) or (is_drop and name != "Tracklets+GCN"):
+                continue
+            if not is_drop and rate != 0.0:
+                continue
+            label = f"drop {round(100 * rate)}%" if is_drop else name
+            length = min(len(r["evaluations"]) for r in runs)
+            if length == 0:
+                continue
+            steps = np.array([e["agent_steps"] for e in runs[0]["evaluations"][:length]])
+            values = np.array([[e["mean"] for e in r["evaluations"][:length]] for r in runs])
+            ax.plot(steps, values.mean(axis=0), label=label)
+            ax.fill_between(steps, values.min(axis=0), values.max(axis=0), alpha=0.2)
+        title = f"{TASK_TITLES[task]} N={n}" + (" (Tracklets+GCN dropout)" if is_drop else "")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("agent-steps")
+        ax.set_ylabel("evaluation reward")
+        ax.legend(fontsize=7)
+    for ax in list(axes.flat)[len(items) :]:
+        ax.axis("off")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,302 @@
+"""Reproduce the paper's VMPE comparison (Table I) and dropout study (Table II) with PPO.
+
+Examples::
+
+    python -m baselines.reproduce --tier smoke --out runs/smoke     # seconds: CI-sized check
+    python -m baselines.reproduce --out runs/reproduce              # the cpu tier, ~2 h, 2 cores
+    python -m baselines.reproduce --tier large --jobs 8 --out runs/large
+
+Writes ``results.md`` (Table I and II layouts, ours beside the paper's numbers, training
+throughput per representation, the acceptance checks, the command, commit, machine and wall
+time), ``curves.png`` (evaluation reward vs agent-steps, mean over seeds with the min-max band)
+and ``summary.json`` into ``--out``; every run has its own directory under ``--out/runs``.
+Finished runs are skipped when the command is repeated, so an interrupted study resumes.
+Every representation gets the same agent-step budget and the same PPO hyperparameters.
+
+Sizing of the cpu tier (2 cores, torch 1 thread per process, two runs at a time). Training
+throughput measured on navigation N=3 with ``python -m baselines.train --task navigation
+--agents 3 --repr R --arch A --timesteps 24000 --evaluations 2 --eval-episodes 20
+--no-progress`` (one run alone on the machine, agent-steps/s excluding evaluation):
+
+    None+CNN ~490, Segmentation+CNN ~780, Tracklets+MLP ~4,800, Tracklets+GCN ~2,900.
+
+Per seed and budget T: 3 tasks x (T/490 + T/780 + T/4800 + T/2900) + 3 dropout runs x T/2900
+= T x 0.0127 s; 3 seeds: T x 0.038 s on one core, ~T x 0.021 s with two runs in parallel
+(about 1.8x on 2 cores). T = 300,000 agent-steps (4,000 episodes of N=3; the paper: 60,000)
+gives ~6,400 s of training plus ~5 % of evaluation: about 1 h 55 min.
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import dataclasses
+import multiprocessing
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from baselines.config import BASELINES, PPOConfig, TrainArgs, to_dict
+from baselines.report import claims, curves_png, table1, table2
+from baselines.results import command_line, read_json, versions, write_json
+
+
+@dataclass(frozen=True)
+class Tier:
+    """One size of the study.
+
+    Attributes:
+        name: the tier's name.
+        cells: ``(task, N)`` pairs of Table I to run.
+        seeds: seeds per cell.
+        timesteps: agent-steps per run (the same for every representation).
+        evaluations: evaluations per run.
+        eval_episodes: episodes per evaluation.
+        dropout_cells: ``(task, N)`` pairs of the dropout study (Tracklets+GCN).
+        drop_rates: drop rates besides 0 (the 0 % runs are Table I's).
+        ppo: PPO hyperparameters (the same for every representation).
+    """
+
+    name: str
+    cells: tuple[tuple[str, int], ...]
+    seeds: tuple[int, ...]
+    timesteps: int
+    evaluations: int
+    eval_episodes: int
+    dropout_cells: tuple[tuple[str, int], ...]
+    drop_rates: tuple[float, ...] = (0.1, 0.2, 0.4)
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+
+
+N3 = (("navigation", 3), ("prey_predator", 3), ("push", 3))
+TIERS: dict[str, Tier] = {
+    "smoke": Tier(
+        "smoke",
+        cells=(("navigation", 3),),
+        seeds=(0,),
+        timesteps=600,
+        evaluations=2,
+        eval_episodes=2,
+        dropout_cells=(("navigation", 3),),
+        drop_rates=(0.4,),
+        ppo=PPOConfig(num_arenas=4, n_steps=25, minibatches=2, n_epochs=1),
+    ),
+    "cpu": Tier(
+        "cpu",
+        cells=N3,
+        seeds=(0, 1, 2),
+        timesteps=300_000,
+        evaluations=40,
+        eval_episodes=20,
+        dropout_cells=(("navigation", 3),),
+    ),
+    "large": Tier(
+        "large",
+        cells=(*N3, ("navigation", 6), ("prey_predator", 6), ("push", 6)),
+        seeds=(0, 1, 2, 3, 4),
+        timesteps=3_000_000,
+        evaluations=60,
+        eval_episodes=100,
+        dropout_cells=(("navigation", 3), ("prey_predator", 6), ("push", 3)),
+    ),
+}
+"""The tiers: ``smoke`` (seconds), ``cpu`` (default, ~2 h on 2 cores), ``large`` (a cluster)."""
+
+
+def plan(tier: Tier, out: Path) -> list[TrainArgs]:
+    """Every run of a tier, slowest first (CNN runs), each in its own directory."""
+    runs = []
+    for (rep, arch), _ in BASELINES.items():
+        for task, n in tier.cells:
+            for seed in tier.seeds:
+                runs.append(_args(tier, out, task, n, rep, arch, seed, 0.0))
+    for task, n in tier.dropout_cells:
+        for rate in tier.drop_rates:
+            for seed in tier.seeds:
+                runs.append(_args(tier, out, task, n, "tracklets", "gcn", seed, rate))
+    return runs
+
+
+def _args(
+    tier: Tier, out: Path, task: str, n: int, rep: str, arch: str, seed: int, rate: float
+) -> TrainArgs:
+    name = f"{task}_N{n}_{rep}_{arch}" + (f"_drop{round(100 * rate)}" if rate else "")
+    return TrainArgs(
+        task=task,
+        agents=n,
+        repr=rep,
+        arch=arch,
+        timesteps=tier.timesteps,
+        seed=seed,
+        out=str(out / "runs" / f"{name}_s{seed}"),
+        drop_rate=rate,
+        evaluations=tier.evaluations,
+        eval_episodes=tier.eval_episodes,
+        checkpoints=2,
+        progress=False,
+        ppo=tier.ppo,
+    )
+
+
+def finished(args: TrainArgs) -> dict[str, Any] | None:
+    """The results of a run that already finished with these arguments, else ``None``."""
+    path = Path(args.out) / "results.json"
+    if not path.exists():
+        return None
+    try:
+        results = read_json(path)
+    except ValueError:
+        return None
+    same = results.get("config") == to_dict(args)
+    return results if same and results.get("status") == "done" else None
+
+
+def run_one(config: dict[str, Any]) -> dict[str, Any]:
+    """Train one run (in a worker process); resume it if it was interrupted."""
+    from baselines.config import from_dict
+    from baselines.train import run
+
+    args = from_dict(config)
+    resume = (Path(args.out) / "config.json").exists()
+    return run(args, resume=resume)
+
+
+def reproduce(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> dict[str, Any]:
+    """Run (or reuse) every run of ``tier``, then write the tables, the figure and a summary."""
+    out.mkdir(parents=True, exist_ok=True)
+    started = time.perf_counter()
+    runs = plan(tier, out)
+    results: list[dict[str, Any]] = []
+    todo = []
+    for args in runs:
+        done = finished(args)
+        if done is not None:
+            results.append(done)
+        else:
+            todo.append(args)
+    print(f"{tier.name} tier: {len(runs)} runs, {len(todo)} to train, {jobs} at a time", file=log)
+    if jobs <= 1:
+        for i, args in enumerate(todo, 1):
+            results.append(run_one(to_dict(args)))
+            _progress(log, i, len(todo), results[-1])
+    else:
+        ctx = multiprocessing.get_context("spawn")
+        with cf.ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+            futures = [pool.submit(run_one, to_dict(a)) for a in todo]
+            for i, fut in enumerate(cf.as_completed(futures), 1):
+                results.append(fut.result())
+                _progress(log, i, len(todo), results[-1])
+    wall = time.perf_counter() - started
+    summary = write_report(tier, out, results, wall)
+    print(f"wrote {out / 'results.md'} and {out / 'curves.png'} ({wall:.0f} s)", file=log)
+    return summary
+
+
+def _progress(log: Any, i: int, total: int, r: dict[str, Any]) -> None:
+    drop = f" drop {r['drop_rate']:.0%}" if r["drop_rate"] else ""
+    print(
+        f"[{i}/{total}] {r['baseline']} {r['task']} N={r['agents']}{drop} seed {r['seed']}: "
+        f"{r['final_metric']:.1f} ({r['agent_steps_per_s']:.0f} agent-steps/s, "
+        f"{r['wall_time_s']:.0f} s)",
+        file=log,
+        flush=True,
+    )
+
+
+def write_report(
+    tier: Tier, out: Path, results: list[dict[str, Any]], wall: float
+) -> dict[str, Any]:
+    """``results.md``, ``curves.png`` and ``summary.json`` of a finished study."""
+    v = versions()
+    curves_png(results, out / "curves.png")
+    first = results[0] if results else {}
+    lines = [
+        f"# VMPE baselines: {tier.name} tier",
+        "",
+        f"- command: `{command_line()}`",
+        f"- commit: `{v['commit']}`",
+        f"- machine: {v['machine']} ({v['processor']}); torch {v['torch']}, "
+        f"stable-baselines3 {v['stable-baselines3']}, python {v['python']}",
+        f"- wall time of this invocation: {wall:.0f} s = {wall / 60:.1f} min for {len(results)} "
+        f"runs (runs finished by an earlier invocation are reused, not timed)",
+        f"- budget: {tier.timesteps:,} agent-steps per run (every representation), seeds "
+        f"{list(tier.seeds)}, {tier.evaluations} evaluations of {tier.eval_episodes} episodes "
+        f"per run; final metric = mean of the last ten evaluations; ± = std over seeds",
+        f"- reward: {first.get('reward_convention', '')}",
+        "- the paper trained MADDPG for 60,000 episodes; ours is parameter-shared PPO with "
+        "one set of hyperparameters for all representations: " + _ppo_text(tier.ppo),
+        "",
+        "## Table I layout: final metric, ours / paper",
+        "",
+        table1(results),
+        "",
+        "## Table II layout: Tracklets+GCN vs detection drop rate, ours / paper",
+        "",
+        table2(results, (0.0, *tier.drop_rates)),
+        "",
+        "## Checks of issue 5",
+        "",
+        *(claims(results) or ["- no comparable runs"]),
+        "",
+        "![training curves](curves.png)",
+        "",
+    ]
+    (out / "results.md").write_text("\n".join(lines))
+    summary = {
+        "tier": tier.name,
+        "wall_time_s": round(wall, 1),
+        "versions": v,
+        "command": command_line(),
+        "runs": [
+            {
+                k: r[k]
+                for k in (
+                    "baseline",
+                    "task",
+                    "agents",
+                    "seed",
+                    "drop_rate",
+                    "final_metric",
+                    "final_metric_team",
+                    "agent_steps",
+                    "agent_steps_per_s",
+                    "wall_time_s",
+                )
+            }
+            for r in results
+        ],
+    }
+    write_json(out / "summary.json", summary)
+    return summary
+
+
+def _ppo_text(ppo: PPOConfig) -> str:
+    return ", ".join(f"{f.name}={getattr(ppo, f.name)}" for f in dataclasses.fields(ppo))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command line of ``python -m baselines.reproduce``."""
+    p = argparse.ArgumentParser(
+        prog="python -m baselines.reproduce", description=__doc__.split("\n\n")[0]
+    )
+    p.add_argument("--tier", choices=tuple(TIERS), default="cpu")
+    p.add_argument("--out", default=None, help="output directory (default runs/reproduce_TIER)")
+    p.add_argument("--jobs", type=int, default=2, help="runs in parallel (processes)")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point."""
+    ns = build_parser().parse_args(argv)
+    if ns.jobs < 1:
+        print("baselines.reproduce: error: --jobs must be >= 1", file=sys.stderr)
+        return 2
+    out = Path(ns.out or f"runs/reproduce_{ns.tier}")
+    reproduce(TIERS[ns.tier], out, ns.jobs)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
