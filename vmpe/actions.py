@@ -26,6 +26,23 @@ def gather(actions: Any, agents: Sequence[str], who: str) -> list[Any]:
     return [actions[a] for a in agents]
 
 
+def check_each_shape(
+    values: Sequence[Any], agents: Sequence[str], item_shape: tuple[int, ...], who: str
+) -> None:
+    """Every agent's action has ``item_shape`` (``()`` discrete, ``(5,)`` continuous)."""
+    for agent, value in zip(agents, values, strict=True):
+        try:
+            shape = np.shape(value)
+        except ValueError:  # a ragged nested sequence
+            shape = None
+        if shape != item_shape:
+            kind = "a single integer" if item_shape == () else f"shape {item_shape}"
+            raise ValueError(
+                f"{who}: the action of {agent!r} must be {kind}, got {value!r}"
+                + ("" if shape is None else f" of shape {shape}")
+            )
+
+
 def check_discrete(values: Any, shape: tuple[int, ...], who: str) -> np.ndarray:
     """Integer actions in ``[0, 5)`` of exactly ``shape``, as ``int64``."""
     arr = np.asarray(values)

@@ -64,7 +64,6 @@ class BatchedCore:
         self.steps = np.zeros(num_envs, dtype=np.int64)
         self.rngs: list[np.random.Generator | None] = [None] * num_envs
         self._ids = np.arange(self.spec.num_entities)
-        self._pixels: np.ndarray | None = None  # pixel centres of the current positions
 
     # ----------------------------------------------------------------------------- episode
     def reset(self, env_ids: Sequence[int], seeds: Sequence[int | None]) -> None:
@@ -75,7 +74,6 @@ class BatchedCore:
             self.pos[b] = self.scenario.spawn(self.rngs[b])
             self.vel[b] = 0.0
             self.steps[b] = 0
-        self._pixels = None
 
     def step(self, agent_force: np.ndarray) -> np.ndarray:
         """Advance every env by one step under agent forces ``(B, N, 2)``; return team rewards."""
@@ -87,7 +85,6 @@ class BatchedCore:
             force += scripted
         self.pos, self.vel = physics.step(self.pos, self.vel, force, self.spec, pairwise)
         self.steps += 1
-        self._pixels = None
         _, dist = physics.pairwise_distance(self.pos)
         return self.scenario.reward(self.pos, dist)
 
@@ -100,10 +97,8 @@ class BatchedCore:
 
     # ---------------------------------------------------------------------------- rendering
     def pixel_positions(self) -> np.ndarray:
-        """Entity centres in pixel coordinates, ``(B, E, 2)`` (computed once per step)."""
-        if self._pixels is None:
-            self._pixels = self.camera.world_to_pixel(self.pos)
-        return self._pixels
+        """Entity centres in pixel coordinates, ``(B, E, 2)``."""
+        return self.camera.world_to_pixel(self.pos)
 
     def render(self, out: np.ndarray | None = None) -> np.ndarray:
         """RGB images of every env, ``(B, H, W, 3)`` uint8 (into ``out`` when given)."""
@@ -112,18 +107,26 @@ class BatchedCore:
         return self._draw_rgb(self.pixel_positions(), out)
 
     def render_labels(self) -> np.ndarray:
-        """Per-pixel class ids ``(B, H, W)`` uint8 (index into ``class_names``), same rasteriser."""
-        out = np.empty((self.num_envs, self.camera.height, self.camera.width, 1), np.uint8)
+        """Per-pixel class ids ``(B, H, W)`` (index into ``class_names``), same rasteriser.
+
+        ``uint8``, or ``uint16`` when a team is so big that there are more than 256 classes.
+        """
+        out = np.empty((self.num_envs, self.camera.height, self.camera.width, 1), self.label_dtype)
         return self._draw_labels(self.pixel_positions(), out)[..., 0]
+
+    @property
+    def label_dtype(self) -> type[np.unsignedinteger]:
+        """The dtype of label maps: the smallest that holds every class id."""
+        return np.uint8 if len(self.class_names) <= 256 else np.uint16
 
     def objects(self, b: int) -> dict[str, Any]:
         """Ground truth of env ``b``: ids, roles, pixel centres and visibility of every entity."""
-        xy = self.pixel_positions()[b].copy()
+        xy = self.camera.world_to_pixel(self.pos[b])
         return {
             "id": self._ids.copy(),
             "role": self.spec.roles,
             "xy": xy,
-            "visible": self.camera.visible(xy),
+            "visible": self.camera.visible(xy, self.radius_px),
         }
 
     def state_observations(self) -> np.ndarray:

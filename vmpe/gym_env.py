@@ -8,14 +8,14 @@ team reward.
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
 from vmpe.actions import NUM_ACTIONS, check_continuous, check_discrete
-from vmpe.parallel_env import VmpeParallelEnv
+from vmpe.parallel_env import RENDER_MODES, VmpeParallelEnv
 
 TASKS = ("cooperative_navigation_v0", "prey_predator_v0", "cooperative_push_v0")
 
@@ -39,9 +39,14 @@ class CentralisedEnv(gym.Env):
         **kwargs: the task's arguments (``N``, ``max_cycles``, ``image_size``, ...).
     """
 
+    metadata: ClassVar[dict[str, Any]] = {
+        "render_modes": list(RENDER_MODES),
+        "render_fps": VmpeParallelEnv.metadata["render_fps"],
+    }
+
     def __init__(self, task: str, **kwargs: Any) -> None:
         self.par_env: VmpeParallelEnv = task_module(task).raw_env(**kwargs)
-        self.metadata = dict(self.par_env.metadata)
+        self.metadata = {**self.metadata, "name": self.par_env.metadata["name"]}
         self.render_mode = self.par_env.render_mode
         agents = self.par_env.possible_agents
         self.observation_space = self.par_env.observation_space(agents[0])

@@ -10,7 +10,7 @@ from gymnasium import spaces
 from pettingzoo import AECEnv, ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec
 
-from vmpe.actions import NUM_ACTIONS, check_continuous, check_discrete, gather
+from vmpe.actions import NUM_ACTIONS, check_continuous, check_discrete, check_each_shape, gather
 from vmpe.core import OBS_TYPES, BatchedCore
 from vmpe.scenario import Scenario
 from vmpe.viewer import Viewer
@@ -151,6 +151,9 @@ class VmpeParallelEnv(ParallelEnv):
                 "call reset() to start a new one"
             )
         values = gather(actions, self.agents, who)
+        check_each_shape(
+            values, self.agents, (NUM_ACTIONS,) if self.continuous_actions else (), who
+        )
         if self.continuous_actions:
             arr = check_continuous(values, (len(values), NUM_ACTIONS), who)
         else:

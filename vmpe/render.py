@@ -52,10 +52,13 @@ class Camera:
             drawn[radius == size] = previous
         return drawn
 
-    def visible(self, xy_px: np.ndarray) -> np.ndarray:
-        """Whether pixel-space centres lie inside the image."""
+    def visible(self, xy_px: np.ndarray, radius_px: np.ndarray) -> np.ndarray:
+        """Whether any pixel of each disc is in the image: its centre is within its radius of
+        the nearest pixel centre of the image (what the renderer draws)."""
         x, y = xy_px[..., 0], xy_px[..., 1]
-        return (x >= -0.5) & (x <= self.width - 0.5) & (y >= -0.5) & (y <= self.height - 0.5)
+        dx = np.maximum(np.maximum(-x, x - (self.width - 1)), 0.0)
+        dy = np.maximum(np.maximum(-y, y - (self.height - 1)), 0.0)
+        return dx**2 + dy**2 <= np.asarray(radius_px) ** 2
 
 
 def draw_order(radius_px: np.ndarray) -> list[int]:

@@ -59,17 +59,10 @@ CONTINUOUS_BAD = {
     "discrete-ints": (lambda env: dict.fromkeys(env.agents, 1), ValueError, ["shape"]),
     "strings": (with_agent("agent_0", ["a"] * 5), ValueError, ["number"]),
 }
-UNCLEAR = pytest.mark.xfail(
-    strict=True,
-    reason="BUG: vmpe/actions.py check_continuous/check_discrete call np.asarray on the "
-    "list of per-agent actions; one agent's wrong-shaped action makes it ragged, so the user "
-    "gets numpy's 'inhomogeneous shape' error (discrete) or 'must be numbers' (continuous) "
-    "instead of a message naming the shape and the agent",
-)
-UNCLEAR_DISCRETE = {
+SHAPE_DISCRETE = {
     "action-array-1": (with_agent("agent_0", np.array([1])), ValueError, ["shape", "step"]),
 }
-UNCLEAR_CONTINUOUS = {
+SHAPE_CONTINUOUS = {
     "one-shape-4": (with_agent("agent_0", np.zeros(4)), ValueError, ["shape", "agent_0"]),
     "one-shape-6": (with_agent("agent_1", np.zeros(6)), ValueError, ["shape", "agent_1"]),
     "one-scalar": (with_agent("agent_0", 0.5), ValueError, ["shape", "agent_0"]),
@@ -87,8 +80,8 @@ def params(table: dict[str, Any], cont: bool, marks: Any = ()) -> list[Any]:
 BAD = (
     params(DISCRETE_BAD, False)
     + params(CONTINUOUS_BAD, True)
-    + params(UNCLEAR_DISCRETE, False, UNCLEAR)
-    + params(UNCLEAR_CONTINUOUS, True, UNCLEAR)
+    + params(SHAPE_DISCRETE, False)
+    + params(SHAPE_CONTINUOUS, True)
 )
 
 

@@ -66,13 +66,6 @@ def test_parse_image_size(size: object, shape: tuple[int, int]) -> None:
     assert parse_image_size(size) == shape
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: vmpe/core.py BatchedCore.pixel_positions caches world_to_pixel(pos) in "
-    "_pixels, cleared only by reset() and step(); positions written by hand (core.pos[...] = "
-    "..., as tools and tests do) are ignored by render(), render_labels() and objects() until "
-    "the next step, so the picture and the ground truth describe an old state",
-)
 def test_render_follows_positions_written_by_hand() -> None:
     env = make("cooperative_navigation_v0")
     env.reset(seed=0)
@@ -85,12 +78,6 @@ def test_render_follows_positions_written_by_hand() -> None:
     assert not core.objects(0)["visible"][0]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: vmpe/core.py render_labels draws class ids into a uint8 map; with more than "
-    "255 classes (e.g. navigation N=255: 1 + 255 agents + landmark) the ids saturate at 255 "
-    "and several classes share one label; it should use uint16 there or refuse such N",
-)
 def test_label_ids_stay_distinct_for_big_teams() -> None:
     env = make("cooperative_navigation_v0", N=255)
     env.reset(seed=0)

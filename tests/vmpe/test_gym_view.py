@@ -133,13 +133,6 @@ def test_human_render_headless(env_id: str) -> None:
     env.close()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: vmpe/gym_env.py CentralisedEnv sets metadata only on the instance in "
-    "__init__; the class keeps gym.Env's {'render_modes': []}, which gymnasium.make reads, so "
-    "gymnasium.make(id, render_mode='rgb_array' or 'human') warns that the mode is not "
-    "supported (and check_env's render-mode pass warns the same)",
-)
 @pytest.mark.parametrize("render_mode", ["rgb_array", "human"])
 def test_make_with_render_mode_is_quiet(render_mode: str) -> None:
     with warnings.catch_warnings():

@@ -348,13 +348,6 @@ def test_visible_flag_near_the_edge(task: str, offset_px: float) -> None:
     assert colour_mask(obs["agent_0"], env.unwrapped.palette["agent_0"]).any()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: vmpe/render.py Camera.visible flags only the centre (inside the image or "
-    "not), while DiscRenderer still draws the part of a disc whose centre is just outside: "
-    "an agent 1.5 px beyond the left edge shows ~18 pixels yet infos say visible=False, so "
-    "ground truth and image disagree (either skip drawing such discs or flag them visible)",
-)
 @pytest.mark.parametrize("task", TASKS)
 def test_visible_flag_agrees_with_the_image_past_the_edge(task: str) -> None:
     env = make(task)
