@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
 from typing import Any, ClassVar
 
@@ -38,6 +39,22 @@ def check_common_args(
         )
 
 
+COMMON_ARGS = ("N", "max_cycles", "continuous_actions", "obs_type", "image_size", "render_mode")
+
+
+def make_scenario(
+    who: str, scenario_cls: type[Scenario], n: Any, task_kwargs: dict[str, Any]
+) -> Scenario:
+    """The scenario at team size ``n``; an unknown argument raises a ``TypeError`` listing the
+    allowed ones."""
+    allowed = [p for p in inspect.signature(scenario_cls.__init__).parameters if p != "self"]
+    unknown = sorted(set(task_kwargs) - set(allowed))
+    if unknown:
+        options = [*COMMON_ARGS, *(p for p in allowed if p != "N")]
+        raise TypeError(f"{who}: unknown argument(s) {unknown}; the arguments are {options}")
+    return scenario_cls(n, **task_kwargs)
+
+
 class VmpeParallelEnv(ParallelEnv):
     """A vmpe task as a PettingZoo ``ParallelEnv``. Each task module subclasses it as ``raw_env``.
 
@@ -72,7 +89,9 @@ class VmpeParallelEnv(ParallelEnv):
     ) -> None:
         who = self.metadata["name"]
         check_common_args(who, max_cycles, obs_type, render_mode, continuous_actions)
-        self.core = BatchedCore(self.scenario_cls(N, **task_kwargs), 1, image_size)
+        self.core = BatchedCore(
+            make_scenario(who, self.scenario_cls, N, task_kwargs), 1, image_size
+        )
         self.max_cycles = int(max_cycles)
         self.continuous_actions = bool(continuous_actions)
         self.obs_type = obs_type

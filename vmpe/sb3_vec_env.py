@@ -16,7 +16,7 @@ from gymnasium import spaces
 from vmpe.actions import NUM_ACTIONS, check_continuous, check_discrete
 from vmpe.core import BatchedCore
 from vmpe.gym_env import task_module
-from vmpe.parallel_env import check_common_args
+from vmpe.parallel_env import check_common_args, make_scenario
 from vmpe.viewer import Viewer
 
 try:
@@ -62,7 +62,7 @@ class VmpeVecEnv(VecEnv):
         if num_envs < 1:
             raise ValueError(f"{who}: num_envs must be a positive int, got {num_envs!r}")
         check_common_args(who, max_cycles, obs_type, render_mode, continuous_actions)
-        scenario = module.raw_env.scenario_cls(N, **task_kwargs)
+        scenario = make_scenario(who, module.raw_env.scenario_cls, N, task_kwargs)
         self.core = BatchedCore(scenario, int(num_envs), image_size)
         self.task = module.__name__.removeprefix("vmpe.")
         self.num_arenas = int(num_envs)

@@ -201,3 +201,9 @@ def test_aec_bad_action_then_valid_action(task: str) -> None:
     for agent in env.agents:
         assert env.rewards[agent] == twin.rewards[agent]
     assert np.array_equal(env.observe("agent_0"), twin.observe("agent_0"))
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_unknown_argument_names_the_env_and_the_allowed_ones(task: str) -> None:
+    with pytest.raises(TypeError, match=rf"{task}: unknown argument\(s\) \['foo'\].*max_cycles"):
+        make(task, foo=1)
