@@ -39,6 +39,20 @@ def check_common_args(
         )
 
 
+def agent_observation_space(core: BatchedCore, obs_type: str) -> spaces.Box:
+    """One agent's observation space: the shared image, or its MPE-style state vector."""
+    if obs_type == "rgb":
+        return spaces.Box(0, 255, (core.camera.height, core.camera.width, 3), np.uint8)
+    return spaces.Box(-np.inf, np.inf, (core.state_dim,), np.float32)
+
+
+def agent_action_space(continuous: bool) -> spaces.Space:
+    """One agent's action space: ``Discrete(5)``, or MPE's ``Box(0, 1, (5,))``."""
+    if continuous:
+        return spaces.Box(0.0, 1.0, (NUM_ACTIONS,), np.float32)
+    return spaces.Discrete(NUM_ACTIONS)
+
+
 COMMON_ARGS = ("N", "max_cycles", "continuous_actions", "obs_type", "image_size", "render_mode")
 
 
@@ -98,16 +112,9 @@ class VmpeParallelEnv(ParallelEnv):
         self.render_mode = render_mode
         self.possible_agents = list(self.core.agent_names)
         self.agents: list[str] = []
-        image_space = spaces.Box(0, 255, (*self.image_shape, 3), np.uint8)
-        if obs_type == "rgb":
-            obs_space: spaces.Space = image_space
-        else:
-            obs_space = spaces.Box(-np.inf, np.inf, (self.core.state_dim,), np.float32)
-        if self.continuous_actions:
-            act_space: spaces.Space = spaces.Box(0.0, 1.0, (NUM_ACTIONS,), np.float32)
-        else:
-            act_space = spaces.Discrete(NUM_ACTIONS)
-        self.state_space = image_space
+        obs_space = agent_observation_space(self.core, obs_type)
+        act_space = agent_action_space(self.continuous_actions)
+        self.state_space = agent_observation_space(self.core, "rgb")
         self.observation_spaces = {a: obs_space for a in self.possible_agents}
         self.action_spaces = {a: act_space for a in self.possible_agents}
         self._image: np.ndarray | None = None

@@ -11,12 +11,16 @@ from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
-from gymnasium import spaces
 
 from vmpe.actions import NUM_ACTIONS, check_continuous, check_discrete
 from vmpe.core import BatchedCore
 from vmpe.gym_env import task_module
-from vmpe.parallel_env import check_common_args, make_scenario
+from vmpe.parallel_env import (
+    agent_action_space,
+    agent_observation_space,
+    check_common_args,
+    make_scenario,
+)
 from vmpe.viewer import Viewer
 
 try:
@@ -73,14 +77,8 @@ class VmpeVecEnv(VecEnv):
         self.obs_type = obs_type
         self.render_mode = render_mode
         height, width = self.core.camera.height, self.core.camera.width
-        if obs_type == "rgb":
-            obs_space: spaces.Space = spaces.Box(0, 255, (height, width, 3), np.uint8)
-        else:
-            obs_space = spaces.Box(-np.inf, np.inf, (self.core.state_dim,), np.float32)
-        if self.continuous_actions:
-            act_space: spaces.Space = spaces.Box(0.0, 1.0, (NUM_ACTIONS,), np.float32)
-        else:
-            act_space = spaces.Discrete(NUM_ACTIONS)
+        obs_space = agent_observation_space(self.core, obs_type)
+        act_space = agent_action_space(self.continuous_actions)
         self._images = np.empty((self.num_arenas, height, width, 3), np.uint8)
         self._actions: np.ndarray | None = None
         self._viewer: Viewer | None = None
