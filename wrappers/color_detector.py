@@ -12,10 +12,10 @@ from wrappers.palette import RGB, check_color, check_palette, check_separated
 
 _MAX_ROLES = 63  # role bits live in one uint64 per pixel; bit 63 is never used
 
-SPLIT_AREA_RATIO = 1.75
-"""A ``split`` role's blob is split above this many single-object areas. Two equal discs reach
-it when their centres are about 1.2 radii apart; closer pairs make a nearly round blob whose
-split axis would be a guess, so they stay one detection."""
+SPLIT_AREA_RATIO = 1.35
+"""A ``split_area`` role's blob is split above this many single-object areas. A single small disc's
+pixel count varies by up to about 20% with its sub-pixel centre, so the margin keeps whole discs
+whole; pairs that overlap more than this stay one detection."""
 
 
 class ColorDetector:
@@ -39,11 +39,11 @@ class ColorDetector:
             pixels are background); ``None`` classifies every pixel.
         single: roles with at most one object each.
         connectivity: 4 or 8, the pixel neighbourhood that joins a blob.
-        split: ``{role: radius in pixels}`` for roles whose objects can overlap each other
-            (not ``single`` ones): a blob of such a role with more than ``SPLIT_AREA_RATIO`` times
-            the area of one disc of that radius is split, by k-means on its pixels, into as many
-            detections as the area ratio says (at least two), so the tracker keeps
-            both identities.
+        split_area: ``{role: pixels of one object as drawn}`` for roles whose objects can overlap
+            each other (not ``single`` ones), e.g. the median blob area of that role: a blob
+            with more than ``SPLIT_AREA_RATIO`` times that area is split into as many
+            detections as the area ratio says (at least two; two from the blob's moments, more
+            by k-means), so the tracker keeps both identities.
     """
 
     def __init__(
@@ -55,7 +55,7 @@ class ColorDetector:
         background: Sequence[int] | None = (255, 255, 255),
         single: Collection[str] = (),
         connectivity: int = 8,
-        split: Mapping[str, float] | None = None,
+        split_area: Mapping[str, float] | None = None,
     ) -> None:
         who = type(self).__name__
         colours = check_palette(who, palette)
@@ -79,19 +79,19 @@ class ColorDetector:
                 f"{who}: single names roles {unknown!r} that are not in the palette; "
                 f"allowed: {tuple(colours)!r}"
             )
-        split = {} if split is None else dict(split)
-        for role, radius in split.items():
+        split = {} if split_area is None else dict(split_area)
+        for role, area in split.items():
             if role not in colours or role in single:
                 raise ValueError(
-                    f"{who}: split names role {role!r}; allowed: palette roles not in single "
-                    f"{tuple(r for r in colours if r not in single)!r}"
+                    f"{who}: split_area names role {role!r}; allowed: palette roles not in "
+                    f"single {tuple(r for r in colours if r not in single)!r}"
                 )
-            if isinstance(radius, bool) or not isinstance(radius, (int, float, np.number)):
-                raise TypeError(f"{who}: split radius of {role!r} must be a number, got {radius!r}")
-            if not radius >= 1.0:
-                raise ValueError(
-                    f"{who}: split radius of {role!r} must be >= 1 pixel, got {radius!r}"
+            if isinstance(area, bool) or not isinstance(area, (int, float, np.number)):
+                raise TypeError(
+                    f"{who}: split_area of {role!r} must be a number of pixels, got {area!r}"
                 )
+            if not area >= 1.0:
+                raise ValueError(f"{who}: split_area of {role!r} must be >= 1 pixel, got {area!r}")
         check_separated(who, colours, int(tolerance))
         self.palette: dict[str, RGB] = colours
         self.roles: tuple[str, ...] = tuple(colours)
@@ -101,11 +101,11 @@ class ColorDetector:
         self.single: frozenset[str] = frozenset(single)
         self._single_class = np.array([False] + [r in self.single for r in self.roles])
         self._has_single = bool(self.single)
-        self.split: dict[str, float] = {r: float(v) for r, v in split.items()}
+        self.split_area: dict[str, float] = {r: float(v) for r, v in split.items()}
         # Area of one object of each role (class id), and the area above which a blob is split.
         self._unit_area = np.zeros(len(self.roles) + 1)
-        for role, radius in self.split.items():
-            self._unit_area[1 + self.roles.index(role)] = _disc_area(radius)
+        for role, area in self.split_area.items():
+            self._unit_area[1 + self.roles.index(role)] = area
         self._split_above = np.where(
             self._unit_area > 0, SPLIT_AREA_RATIO * self._unit_area, np.inf
         )
@@ -187,7 +187,7 @@ class ColorDetector:
         keep = (area >= self.min_area) & (role > 0)
         xy = np.stack((sum_x, sum_y), axis=1)
         xy /= np.maximum(area, 1)[:, None]
-        if self.split:
+        if self.split_area:
             big = np.flatnonzero(keep & (area > self._split_above[role]))
             if big.size:
                 return self._split_blobs(xy, role, keep, big, comp, x, y, area)
@@ -211,7 +211,7 @@ class ColorDetector:
         for c in big.tolist():
             n_parts = max(2, int(np.rint(area[c] / self._unit_area[role[c]])))
             pixels = np.stack((x[comp == c], y[comp == c]), axis=1).astype(np.float64)
-            parts_xy.append(_kmeans(pixels, n_parts))
+            parts_xy.append(_two_discs(pixels) if n_parts == 2 else _kmeans(pixels, n_parts))
             parts_role.append(np.full(n_parts, role[c]))
         return Detections.trusted(
             np.concatenate(parts_xy), np.concatenate(parts_role) - 1, self.roles
@@ -251,11 +251,17 @@ class ColorDetector:
         return comp, n
 
 
-def _disc_area(radius: float) -> float:
-    """Pixels whose centres lie within ``radius`` of a pixel centre (a typical disc)."""
-    r = int(np.ceil(radius))
-    grid = np.arange(-r, r + 1)
-    return float(np.count_nonzero(grid[:, None] ** 2 + grid[None, :] ** 2 <= radius**2))
+def _two_discs(points: np.ndarray) -> np.ndarray:
+    """Centres of two equal discs whose union is ``points`` ``(n, 2)``, from its moments.
+
+    Along the line through both centres the variance is ``r^2 / 4 + h^2`` (``h`` half their
+    distance), across it ``r^2 / 4``: so ``h^2`` is the difference of the two eigenvalues of the
+    pixel covariance, whatever the overlap and without knowing ``r``.
+    """
+    centre = points.mean(axis=0)
+    values, vectors = np.linalg.eigh(np.cov(points, rowvar=False))
+    half = np.sqrt(max(values[1] - values[0], 0.0))
+    return centre + np.array([[-half], [half]]) * vectors[:, 1]
 
 
 def _kmeans(points: np.ndarray, k: int, iterations: int = 10) -> np.ndarray:

@@ -1,12 +1,13 @@
 """CLEAR-MOT counting of tracks against ground truth (Bernardin and Stiefelhagen, 2008).
 
 Per frame, ground-truth objects and hypotheses (here: the tracks seen in that frame) are matched
-within ``max_distance`` pixels. A correspondence from an earlier frame is kept while both are
-present and still within the threshold; the rest are matched by minimum total distance
+within ``max_distance`` pixels. An object's last correspondence (from any earlier frame) is kept
+when both are present and still within the threshold; the rest are matched by minimum total distance
 (Hungarian). A ground-truth object matched to a different hypothesis than at its previous match
 is an identity switch; unmatched ground truth is a miss, an unmatched hypothesis a false
 positive. This is the definition ``motmetrics`` implements (its ``num_switches``), which the
-tests check against.
+tests check against; ``matches`` here counts every correspondence, switches included (motmetrics'
+``num_matches`` + ``num_switches``).
 """
 
 from __future__ import annotations
@@ -33,12 +34,10 @@ class MotCounter:
     false_positives: int = 0
     switches: int = 0
     total_distance: float = 0.0
-    _active: dict[int, int] = field(default_factory=dict, repr=False)
     _last: dict[int, int] = field(default_factory=dict, repr=False)
 
     def new_sequence(self) -> None:
         """Forget identities: the next frame starts an unrelated sequence."""
-        self._active.clear()
         self._last.clear()
 
     def update(
@@ -53,13 +52,14 @@ class MotCounter:
         self.objects += gt_ids.size
         dist = np.linalg.norm(gt_xy[:, None, :] - hyp_xy[None, :, :], axis=-1)
         close = dist <= self.max_distance
-        gt_row = {g: i for i, g in enumerate(gt_ids.tolist())}
         hyp_col = {h: j for j, h in enumerate(hyp_ids.tolist())}
         pairs: list[tuple[int, int]] = []
-        for g, h in self._active.items():
-            i, j = gt_row.get(g), hyp_col.get(h)
-            if i is not None and j is not None and close[i, j]:
+        taken: set[int] = set()
+        for i, g in enumerate(gt_ids.tolist()):
+            j = hyp_col.get(self._last.get(g, -1))
+            if j is not None and j not in taken and close[i, j]:
                 pairs.append((i, j))
+                taken.add(j)
         free_rows = np.setdiff1d(np.arange(gt_ids.size), [p[0] for p in pairs])
         free_cols = np.setdiff1d(np.arange(hyp_ids.size), [p[1] for p in pairs])
         if free_rows.size and free_cols.size:
@@ -70,15 +70,12 @@ class MotCounter:
             for r, c in zip(rows.tolist(), cols.tolist(), strict=True):
                 if sub[r, c] <= self.max_distance:
                     pairs.append((int(free_rows[r]), int(free_cols[c])))
-        active: dict[int, int] = {}
         for i, j in pairs:
             g, h = int(gt_ids[i]), int(hyp_ids[j])
             if g in self._last and self._last[g] != h:
                 self.switches += 1
             self._last[g] = h
-            active[g] = h
             self.total_distance += float(dist[i, j])
-        self._active = active
         self.matches += len(pairs)
         self.misses += gt_ids.size - len(pairs)
         self.false_positives += hyp_ids.size - len(pairs)

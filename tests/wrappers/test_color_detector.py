@@ -69,12 +69,19 @@ def test_overlapping_discs_of_one_role_are_one_honest_detection() -> None:
 def test_split_separates_two_overlapping_discs_of_a_split_role() -> None:
     centres = np.array([[30.0, 30.0], [34.0, 31.0]])
     image = draw_scene(centres, [2.5, 2.5], [LANDMARK, LANDMARK])
-    d = ColorDetector(PALETTE, split={"landmark": 2.5})(image)
+    one = np.count_nonzero(draw_scene(centres[:1], [2.5], [LANDMARK])[..., 0] == LANDMARK[0])
+    detector = ColorDetector(PALETTE, split_area={"landmark": one})
+    d = detector(image)
     assert d.labels == ("landmark", "landmark")
-    assert nearest_error(d, centres).max() < 0.8
-    # Nearly concentric discs make a round blob: it stays one detection.
+    assert nearest_error(d, centres).max() < 0.5
+    # Three discs in a row: three detections (k-means).
+    row = np.array([[20.0, 60.0], [24.5, 60.0], [29.0, 60.0]])
+    d = detector(draw_scene(row, [2.5] * 3, [LANDMARK] * 3))
+    assert len(d) == 3 and nearest_error(d, row).max() < 1.0
+    # Nearly concentric discs make a round blob: it stays one detection, as does a lone disc.
     image = draw_scene(np.array([[30.0, 30.0], [30.8, 30.0]]), [2.5, 2.5], [LANDMARK] * 2)
-    assert len(ColorDetector(PALETTE, split={"landmark": 2.5})(image)) == 1
+    assert len(detector(image)) == 1
+    assert len(detector(draw_scene(centres[:1] + 0.37, [2.5], [LANDMARK]))) == 1
 
 
 def test_single_role_cut_in_two_by_occluders_is_one_detection() -> None:
@@ -139,8 +146,9 @@ def test_classify_gives_palette_class_ids() -> None:
         ({"a": (0, 0, 0)}, {"connectivity": 6}, ValueError, "connectivity must be 4 or 8"),
         ({"a": (0, 0, 0)}, {"single": ["b"]}, ValueError, "single names roles \\['b'\\]"),
         ({"a": (0, 0, 0)}, {"single": "a"}, TypeError, "single must be a collection"),
-        ({"a": (0, 0, 0)}, {"split": {"b": 2.0}}, ValueError, "split names role 'b'"),
-        ({"a": (0, 0, 0)}, {"split": {"a": 0.5}}, ValueError, ">= 1 pixel"),
+        ({"a": (0, 0, 0)}, {"split_area": {"b": 20}}, ValueError, "split_area names role 'b'"),
+        ({"a": (0, 0, 0)}, {"split_area": {"a": 0.5}}, ValueError, ">= 1 pixel"),
+        ({"a": (0, 0, 0)}, {"split_area": {"a": "big"}}, TypeError, "number of pixels"),
     ],
 )
 def test_bad_construction_is_named(palette: object, kwargs: dict, error: type, match: str) -> None:

@@ -1,0 +1,92 @@
+"""SegmentationWrapper: label maps or colour thresholds, ids or one-hot, channel-first."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+from pettingzoo.test import parallel_api_test
+from vmpe_tasks import TASKS, make_task
+from wrappers_testing import PALETTE, DiscEnv, VectorEnv
+
+from wrappers import SegmentationWrapper
+
+
+@pytest.mark.parametrize("one_hot", [False, True])
+@pytest.mark.parametrize("task", TASKS)
+def test_parallel_api_on_every_vmpe_task(task: str, one_hot: bool) -> None:
+    env = SegmentationWrapper(make_task(task, N=6), one_hot=one_hot)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        parallel_api_test(env, num_cycles=30)
+    assert [str(w.message) for w in caught if not issubclass(w.category, DeprecationWarning)] == []
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_label_map_and_colour_thresholds_agree_with_the_image(task: str) -> None:
+    labelled = SegmentationWrapper(make_task(task, N=6))
+    coloured = SegmentationWrapper(make_task(task, N=6), label_fn=None)
+    assert labelled.label_fn is not None and coloured.label_fn is None
+    assert labelled.classes == ("background", *labelled.unwrapped.palette)
+    a, _ = labelled.reset(seed=4)
+    b, _ = coloured.reset(seed=4)
+    for _ in range(4):
+        ids = a["agent_0"]
+        assert ids.shape == (1, 84, 84) and ids.dtype == np.uint8
+        assert np.array_equal(ids, b["agent_0"])
+        assert labelled.observation_space("agent_0").contains(ids)
+        assert len(np.unique(ids)) >= 3
+        a, *_ = labelled.step(dict.fromkeys(labelled.agents, 3))
+        b, *_ = coloured.step(dict.fromkeys(coloured.agents, 3))
+
+
+def test_one_hot_channels_partition_the_image() -> None:
+    env = SegmentationWrapper(make_task("cooperative_push_v0", N=3), one_hot=True, on_value=255)
+    obs, _ = env.reset(seed=0)
+    x = obs["agent_1"]
+    assert x.shape == (len(env.classes), 84, 84) and x.dtype == np.uint8
+    assert set(np.unique(x).tolist()) == {0, 255}
+    assert np.all(x.sum(axis=0, dtype=np.int64) == 255)
+    assert env.observation_space("agent_1").contains(x)
+    ids = SegmentationWrapper(make_task("cooperative_push_v0", N=3)).reset(seed=0)[0]["agent_1"]
+    assert np.array_equal(x.argmax(axis=0), ids[0])
+
+
+def test_label_fn_names_are_remapped_to_the_palette_order() -> None:
+    inner = DiscEnv()
+    reversed_names = ("background", "landmark", "agent_2", "agent_1", "agent_0")
+
+    def labels() -> tuple[np.ndarray, tuple[str, ...]]:
+        own = SegmentationWrapper(inner, label_fn=None).labels({"a": inner.render()})
+        lut = np.array([0, 4, 3, 2, 1], np.uint8)  # our ids -> reversed ids
+        return lut[own], reversed_names
+
+    env = SegmentationWrapper(inner, label_fn=labels)
+    obs, _ = env.reset(seed=2)
+    direct = SegmentationWrapper(inner, label_fn=None).labels({"a": inner.render()})
+    assert np.array_equal(obs["agent_0"][0], direct)
+    assert set(np.unique(direct).tolist()) == {0, 1, 2, 3, 4}
+
+
+def test_bad_arguments_are_named() -> None:
+    with pytest.raises(ValueError, match=r"SegmentationWrapper: VectorEnv has no \.palette"):
+        SegmentationWrapper(VectorEnv())
+    with pytest.raises(TypeError, match="SegmentationWrapper: observations of 'agent_0' are"):
+        SegmentationWrapper(VectorEnv(), PALETTE)
+    with pytest.raises(ValueError, match="SegmentationWrapper: colour of 'a' is \\(1, 2, 300\\)"):
+        SegmentationWrapper(DiscEnv(), {"a": (1, 2, 300)})
+    with pytest.raises(ValueError, match="'background' is reserved"):
+        SegmentationWrapper(DiscEnv(), {"background": (1, 2, 3)})
+    with pytest.raises(ValueError, match=r"on_value must be an int in 1\.\.255"):
+        SegmentationWrapper(DiscEnv(), on_value=0)
+    with pytest.raises(TypeError, match="label_fn must be 'auto', None or a callable"):
+        SegmentationWrapper(DiscEnv(), label_fn="labels")
+    bad = SegmentationWrapper(DiscEnv(), label_fn=lambda: (np.zeros((84, 84), np.uint8), ("x",)))
+    with pytest.raises(ValueError, match="must start with 'background'"):
+        bad.reset(seed=0)
+    wrong = SegmentationWrapper(
+        DiscEnv(), label_fn=lambda: (np.zeros((8, 8), np.uint8), ("background",))
+    )
+    with pytest.raises(ValueError, match="labels have shape \\(8, 8\\)"):
+        wrong.reset(seed=0)
