@@ -19,6 +19,8 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 from stable_baselines3.common.vec_env import VecEnv
+from supersuit import concat_vec_envs_v1, pettingzoo_env_to_vec_env_v1
+from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
 
 import vmpe
 from baselines.representations import (
@@ -190,13 +192,34 @@ def make_pettingzoo_vec_env(
     ``env_fn()`` must give an env whose agents share observation and action spaces and live
     and die together (e.g. ``PixelObservation(mpe2.simple_spread_v3.parallel_env(...))``).
     """
-    import supersuit as ss
-
     env = env_fn()
     if not isinstance(env, MarkTruncation | PixelObservation):
         env = MarkTruncation(env)
-    vec = ss.pettingzoo_env_to_vec_env_v1(env)
-    venv = ss.concat_vec_envs_v1(vec, num_envs, num_cpus=0, base_class="stable_baselines3")
+    vec = pettingzoo_env_to_vec_env_v1(env)
+    concat = concat_vec_envs_v1(vec, num_envs, num_cpus=0, base_class="gymnasium")
+    venv = SeededSuperSuitVecEnv(concat)
     if seed is not None:
         venv.seed(seed)
     return venv
+
+
+class SeededSuperSuitVecEnv(SB3VecEnvWrapper):
+    """SuperSuit's SB3 adapter with SB3's seeding: ``seed(s)`` applies at the next reset.
+
+    SuperSuit's own adapter forwards ``seed()`` to its concatenated env, which has none (and
+    SB3 calls it when a model is seeded). Copy ``i`` of the env is reset with ``seed + i``.
+    """
+
+    def __init__(self, venv: Any) -> None:
+        super().__init__(venv)
+        self._next_seed: int | None = None
+
+    def seed(self, seed: int | None = None) -> list[int | None]:
+        self._next_seed = seed
+        return [seed] * self.num_envs
+
+    def reset(self, seed: int | None = None, options: dict | None = None) -> np.ndarray:
+        seed = self._next_seed if seed is None else seed
+        self._next_seed = None
+        observations, self.reset_infos = self.venv.reset(seed=seed, options=options)
+        return observations

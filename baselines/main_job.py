@@ -1,0 +1,150 @@
+"""The main job: train Tracklets+GCN on navigation N=3 for a few minutes, then show what it learnt.
+
+Example::
+
+    python -m baselines.main_job --minutes 5 --out runs/main
+
+Steps: (1) ``baselines.train`` with ``--repr tracklets --arch gcn`` on ``navigation`` N=3,
+stopped at ``--minutes`` of wall time; (2) evaluation of the trained team and of a uniformly
+random policy on the same episodes; (3) ``curve.png``, the learning curve with the random
+policy's level; (4) ``trained.gif`` and ``random.gif``, one episode each, the tracks and agent 0's
+graph drawn over the frames; (5) ``summary.json``. All of it goes to ``--out``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from baselines.config import TrainArgs
+from baselines.evaluate import evaluate
+from baselines.evaluation import random_act
+from baselines.gif import record_gif
+from baselines.results import write_json
+from baselines.train import EVAL_SEED, make_env, run
+
+AGENT_STEPS_PER_S = 2500
+"""Planning rate of Tracklets+GCN training on one core (measured ~2,900/s; evaluation aside)."""
+
+
+@dataclass
+class MainJobArgs:
+    """Arguments of the main job.
+
+    Attributes:
+        minutes: wall-time budget of the training.
+        out: output directory.
+        timesteps: agent-step budget; default ``minutes * 60 * AGENT_STEPS_PER_S``.
+        seed: training seed.
+        episodes: evaluation episodes for the trained-vs-random comparison.
+    """
+
+    minutes: float = 5.0
+    out: str = "runs/main"
+    timesteps: int | None = None
+    seed: int = 0
+    episodes: int = 100
+
+
+def curve_png(results: dict[str, Any], random_mean: float, path: Path) -> Path:
+    """The evaluation reward over training, with the random policy's level."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    evals = results["evaluations"]
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    x = [e["agent_steps"] for e in evals]
+    y = [e["mean"] for e in evals]
+    lo = [e["mean"] - e["std"] for e in evals]
+    hi = [e["mean"] + e["std"] for e in evals]
+    ax.plot(x, y, marker="o", ms=3, label="Tracklets+GCN (PPO)")
+    ax.fill_between(x, lo, hi, alpha=0.2)
+    ax.axhline(random_mean, color="grey", ls="--", label="random policy")
+    ax.set_xlabel("agent-steps")
+    ax.set_ylabel("evaluation reward (paper convention)")
+    ax.set_title("Visual cooperative navigation, N=3")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def main_job(a: MainJobArgs) -> dict[str, Any]:
+    """Train, evaluate against a random policy, and write the curve, the GIFs and a summary."""
+    out = Path(a.out)
+    timesteps = a.timesteps or max(1, int(a.minutes * 60 * AGENT_STEPS_PER_S))
+    train_args = TrainArgs(
+        task="navigation",
+        agents=3,
+        repr="tracklets",
+        arch="gcn",
+        timesteps=timesteps,
+        seed=a.seed,
+        out=str(out / "train"),
+        evaluations=30,
+        eval_episodes=20,
+        max_minutes=a.minutes,
+        progress=sys.stderr.isatty(),
+    )
+    results = run(train_args, resume=(out / "train" / "config.json").exists())
+    ev = evaluate(out / "train", episodes=a.episodes, gif=out / "trained.gif", random_baseline=True)
+    one = make_env(train_args, 1, seed=None)
+    record_gif(random_act(one.num_envs, 5, EVAL_SEED), one, out / "random.gif", seed=EVAL_SEED)
+    one.close()
+    curve_png(results, ev["random"]["mean"], out / "curve.png")
+    summary = {
+        "trained": {k: ev[k] for k in ("mean", "std", "team_mean", "team_std")},
+        "random": ev["random"],
+        "episodes": a.episodes,
+        "final_metric": results["final_metric"],
+        "agent_steps": results["agent_steps"],
+        "wall_time_s": results["wall_time_s"],
+        "agent_steps_per_s": results["agent_steps_per_s"],
+        "files": {name: str(out / name) for name in ("curve.png", "trained.gif", "random.gif")},
+    }
+    write_json(out / "summary.json", summary)
+    return summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point."""
+    p = argparse.ArgumentParser(
+        prog="python -m baselines.main_job", description=__doc__.split("\n\n")[0]
+    )
+    d = MainJobArgs()
+    p.add_argument("--minutes", type=float, default=d.minutes, help="training wall time")
+    p.add_argument("--out", default=d.out)
+    p.add_argument("--timesteps", type=int, default=None, help="agent-step budget (optional)")
+    p.add_argument("--seed", type=int, default=d.seed)
+    p.add_argument("--episodes", type=int, default=d.episodes)
+    ns = p.parse_args(argv)
+    if ns.minutes <= 0:
+        print("baselines.main_job: error: --minutes must be > 0", file=sys.stderr)
+        return 2
+    try:
+        s = main_job(MainJobArgs(ns.minutes, ns.out, ns.timesteps, ns.seed, ns.episodes))
+    except (ValueError, FileExistsError) as err:
+        print(f"baselines.main_job: error: {err}", file=sys.stderr)
+        return 2
+    t, r = s["trained"], s["random"]
+    print(
+        f"Tracklets+GCN, navigation N=3, {s['agent_steps']} agent-steps in "
+        f"{s['wall_time_s']:.0f} s: trained {t['mean']:.1f} ± {t['std']:.1f} vs random "
+        f"{r['mean']:.1f} ± {r['std']:.1f} over the same {s['episodes']} episodes "
+        f"(higher is better)"
+    )
+    print(
+        f"curve: {s['files']['curve.png']}; GIFs: {s['files']['trained.gif']}, "
+        f"{s['files']['random.gif']}"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,100 @@
+"""Each command line at a tiny budget, in a subprocess; the generic PettingZoo path."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from tests.baselines.conftest import TINY_CLI, run_cli
+
+
+def test_train_and_evaluate_cli(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    train = run_cli(
+        "baselines.train",
+        "--task",
+        "push",
+        "--repr",
+        "segmentation",
+        "--arch",
+        "cnn",
+        "--timesteps",
+        "150",
+        "--evaluations",
+        "1",
+        "--eval-episodes",
+        "2",
+        "--out",
+        str(out),
+        *TINY_CLI,
+    )
+    assert train.returncode == 0, train.stderr
+    assert "Segmentation+CNN on push" in train.stdout
+    gif = tmp_path / "episode.gif"
+    ev = run_cli(
+        "baselines.evaluate",
+        str(out),
+        "--episodes",
+        "3",
+        "--random",
+        "--gif",
+        str(gif),
+        "--json",
+        str(tmp_path / "ev.json"),
+    )
+    assert ev.returncode == 0, ev.stderr
+    assert "+-" in ev.stdout and "random policy" in ev.stdout
+    assert gif.stat().st_size > 0
+    data = json.loads((tmp_path / "ev.json").read_text())
+    assert len(data["team_returns"]) == 3
+
+
+def test_evaluate_cli_mismatch_and_corrupt(tmp_path: Path, trained_run: Path) -> None:
+    mismatch = run_cli("baselines.evaluate", str(trained_run), "--task", "push", "--episodes", "1")
+    assert mismatch.returncode == 2
+    assert "does not fit this env" in mismatch.stderr and "Traceback" not in mismatch.stderr
+    bad = tmp_path / "bad.zip"
+    bad.write_bytes(b"\x00" * 64)
+    corrupt = run_cli("baselines.evaluate", str(bad))
+    assert corrupt.returncode == 2
+    assert "not a stable-baselines3 checkpoint" in corrupt.stderr
+
+
+def test_train_cli_refuses_pixels_with_gcn(tmp_path: Path) -> None:
+    p = run_cli("baselines.train", "--repr", "pixels", "--arch", "gcn", "--out", str(tmp_path))
+    assert p.returncode == 2
+    assert "Allowed pairs" in p.stderr
+
+
+def test_reproduce_smoke_tier(tmp_path: Path) -> None:
+    out = tmp_path / "smoke"
+    p = run_cli("baselines.reproduce", "--tier", "smoke", "--out", str(out), "--jobs", "1")
+    assert p.returncode == 0, p.stderr
+    text = (out / "results.md").read_text()
+    assert "Table I layout" in text and "Table II layout" in text
+    assert "-654.7 ± 21.8" in text  # the paper's None+CNN navigation N=3 beside ours
+    assert "train agent-steps/s" in text
+    assert (out / "curves.png").stat().st_size > 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert len(summary["runs"]) == 5
+    again = run_cli("baselines.reproduce", "--tier", "smoke", "--out", str(out), "--jobs", "1")
+    assert "0 to train" in again.stdout
+
+
+def test_main_job_cli(tmp_path: Path) -> None:
+    out = tmp_path / "main"
+    p = run_cli(
+        "baselines.main_job",
+        "--minutes",
+        "1",
+        "--timesteps",
+        "2400",
+        "--episodes",
+        "4",
+        "--out",
+        str(out),
+    )
+    assert p.returncode == 0, p.stderr
+    assert "vs random" in p.stdout
+    for name in ("curve.png", "trained.gif", "random.gif", "summary.json"):
+        assert (out / name).stat().st_size > 0

@@ -1,0 +1,43 @@
+"""The generic path: a PettingZoo env this project did not write (mpe2), through SuperSuit."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from baselines.config import PPOConfig
+from baselines.envs import PixelObservation, make_pettingzoo_vec_env
+from baselines.policies import make_model
+
+mpe2 = pytest.importorskip("mpe2")
+
+
+def make_spread() -> PixelObservation:
+    from mpe2 import simple_spread_v3
+
+    env = simple_spread_v3.parallel_env(N=3, max_cycles=10, render_mode="rgb_array")
+    return PixelObservation(env, image_source="render", image_size=64)
+
+
+def test_pixels_from_render_with_agent_indicator() -> None:
+    env = make_spread()
+    obs, _ = env.reset(seed=0)
+    assert set(obs) == set(env.possible_agents)
+    first = obs[env.possible_agents[0]]
+    assert first.shape == (4, 64, 64) and first.dtype == np.uint8
+    planes = [int(obs[a][3, 0, 0]) for a in env.possible_agents]
+    assert planes == [85, 170, 255]
+    assert env.observation_space(env.possible_agents[0]).contains(first)
+    env.close()
+
+
+def test_ppo_trains_on_mpe2_at_a_tiny_budget() -> None:
+    venv = make_pettingzoo_vec_env(make_spread, num_envs=2, seed=0)
+    assert venv.num_envs == 6
+    model = make_model("cnn", venv, PPOConfig(n_steps=10, minibatches=2, n_epochs=1), seed=0)
+    model.learn(total_timesteps=120)
+    assert model.num_timesteps >= 120
+    obs = venv.reset()
+    obs, _, _, _ = venv.step(model.predict(obs)[0])
+    assert obs.shape == (6, 4, 64, 64)
+    venv.close()

@@ -1,0 +1,133 @@
+"""The batched representations: spaces, identity channels, and equality with the wrappers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import vmpe
+from baselines.envs import TASKS, make_vmpe_vec_env
+from baselines.representations import PixelsVecEnv, SegmentationVecEnv, TrackletVecEnv
+from wrappers import SemanticTrackletWrapper
+
+STEPS = 30  # crosses the end of the first 25-step episode
+
+
+def _step_all(venv, steps: int, seed: int = 0):
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(steps):
+        actions = rng.integers(0, 5, venv.num_envs)
+        out.append((actions, *venv.step(actions)))
+    return out
+
+
+@pytest.mark.parametrize("task", list(TASKS))
+@pytest.mark.parametrize("rep", ["pixels", "segmentation", "tracklets"])
+def test_observations_fit_their_space(task: str, rep: str) -> None:
+    venv = make_vmpe_vec_env(task, 2, representation=rep, seed=0)
+    obs = venv.reset()
+    for _, obs, _, dones, infos in _step_all(venv, 26):
+        assert venv.observation_space.contains(_slot(obs, 0))
+        for i, info in enumerate(infos):
+            if dones[i]:
+                assert venv.observation_space.contains(info["terminal_observation"])
+
+
+def _slot(obs, k):
+    return {key: v[k] for key, v in obs.items()} if isinstance(obs, dict) else obs[k]
+
+
+def test_pixel_identity_channel_is_the_agents_body() -> None:
+    base = vmpe.vector_env("cooperative_navigation_v0", 2, N=3)
+    venv = PixelsVecEnv(base)
+    venv.seed(3)
+    obs = venv.reset()
+    labels, names = base.render_labels()
+    for b in range(2):
+        for i in range(3):
+            slot = obs[b * 3 + i]
+            own = labels[b] == names.index(f"agent_{i}")
+            assert np.array_equal(slot[3] == 255, own)
+            assert np.array_equal(slot[:3].transpose(1, 2, 0), base.core.render()[b])
+
+
+def test_segmentation_channels_and_terminal_frames() -> None:
+    base = vmpe.vector_env("prey_predator_v0", 2, N=3)
+    venv = SegmentationVecEnv(base)
+    assert venv.others == ("prey", "obstacle")
+    venv.seed(0)
+    obs = venv.reset()
+    labels, names = base.render_labels()
+    assert np.array_equal(obs[1, 0] == 255, labels[0] == names.index("agent_1"))
+    teammates = np.isin(labels[0], [names.index("agent_0"), names.index("agent_2")])
+    assert np.array_equal(obs[1, 1] == 255, teammates)
+    assert np.array_equal(obs[1, 2] == 255, labels[0] == names.index("prey"))
+    # Exact colour classes (terminal frames) equal the ground-truth label map.
+    for _ in range(40):
+        venv.step(np.random.default_rng(0).integers(0, 5, venv.num_envs))
+        images = base.core.render()
+        gt, _ = base.render_labels()
+        for b in range(2):
+            assert np.array_equal(venv.detector.classify(images[b]), gt[b])
+
+
+@pytest.mark.parametrize("drop_rate", [0.0, 0.3])
+@pytest.mark.parametrize("task", ["cooperative_navigation_v0", "cooperative_push_v0"])
+def test_tracklets_equal_the_pettingzoo_wrapper(task: str, drop_rate: float) -> None:
+    arenas, seed = 2, 5
+    venv = TrackletVecEnv(vmpe.vector_env(task, arenas, N=3), drop_rate=drop_rate)
+    venv.seed(seed)
+    batch_obs = venv.reset()
+    steps = _step_all(venv, STEPS, seed=1)
+    for b in range(arenas):
+        env = SemanticTrackletWrapper(
+            getattr(vmpe, task).parallel_env(N=3), venv.detector, k=6, drop_rate=drop_rate
+        )
+        obs, _ = env.reset(seed=seed + b)
+        _assert_same(obs, batch_obs, b)
+        for t, (actions, batch_obs_t, _, dones, infos) in enumerate(steps):
+            act = {f"agent_{i}": int(actions[b * 3 + i]) for i in range(3)}
+            obs, *_ = env.step(act)
+            if dones[b * 3]:
+                terminal = {
+                    k: {
+                        "nodes": infos[b * 3 + i]["terminal_observation"]["nodes"],
+                        "mask": infos[b * 3 + i]["terminal_observation"]["mask"],
+                    }
+                    for i, k in enumerate(obs)
+                }
+                for agent in obs:
+                    np.testing.assert_array_equal(obs[agent]["nodes"], terminal[agent]["nodes"])
+                    np.testing.assert_array_equal(obs[agent]["mask"], terminal[agent]["mask"])
+                obs, _ = env.reset()
+                assert t == 24
+            _assert_same(obs, batch_obs_t, b)
+
+
+def _assert_same(obs: dict, batch: dict, b: int) -> None:
+    for i in range(3):
+        single = obs[f"agent_{i}"]
+        np.testing.assert_array_equal(single["nodes"], batch["nodes"][b * 3 + i])
+        np.testing.assert_array_equal(single["mask"], batch["mask"][b * 3 + i])
+
+
+def test_drop_rate_needs_tracklets() -> None:
+    with pytest.raises(ValueError, match="tracklets"):
+        make_vmpe_vec_env("navigation", 1, representation="pixels", drop_rate=0.1)
+
+
+def test_unknown_task_and_representation() -> None:
+    with pytest.raises(ValueError, match="allowed"):
+        make_vmpe_vec_env("football", 1, representation="pixels")
+    with pytest.raises(ValueError, match="allowed"):
+        make_vmpe_vec_env("navigation", 1, representation="depth")
+
+
+def test_representation_rejects_non_vmpe_env() -> None:
+    import gymnasium
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    venv = DummyVecEnv([lambda: gymnasium.make("CartPole-v1")])
+    with pytest.raises(TypeError, match=r"vmpe\.vector_env"):
+        PixelsVecEnv(venv)

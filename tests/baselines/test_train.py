@@ -1,0 +1,101 @@
+"""Training: results, determinism, resuming, checkpoints, and clear errors."""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from baselines.checkpoints import CheckpointError, load_model
+from baselines.config import check_args
+from baselines.train import main, run
+from tests.baselines.conftest import tiny_args
+
+
+def test_results_record_every_evaluation(trained_run: Path) -> None:
+    results = json.loads((trained_run / "results.json").read_text())
+    assert results["status"] == "done"
+    assert results["baseline"] == "Tracklets+GCN"
+    assert len(results["evaluations"]) == 2
+    assert results["agent_steps"] == 300
+    assert results["final_metric"] == pytest.approx(
+        sum(e["mean"] for e in results["evaluations"]) / 2
+    )
+    for key in ("wall_time_s", "agent_steps_per_s", "seed", "versions", "reward_convention"):
+        assert key in results
+    assert results["versions"]["torch"].startswith("2.")
+    assert (trained_run / "evaluations.csv").read_text().count("\n") == 3
+    assert (trained_run / "model.zip").exists()
+    assert list((trained_run / "tb").glob("ppo_*/events.*"))
+
+
+def test_two_runs_with_one_seed_are_identical(tmp_path: Path) -> None:
+    metrics = []
+    for name in ("a", "b"):
+        r = run(tiny_args(tmp_path / name, repr="pixels", arch="cnn", seed=3))
+        metrics.append((r["final_metric"], [(e["mean"], e["std"]) for e in r["evaluations"]]))
+    assert metrics[0] == metrics[1]
+
+
+def test_resume_continues_the_protocol(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    run(tiny_args(out, timesteps=150, evaluations=1))
+    with pytest.raises(FileExistsError, match="--resume"):
+        run(tiny_args(out, timesteps=300, evaluations=1))
+    r = run(tiny_args(out, timesteps=300, evaluations=1), resume=True)
+    assert r["agent_steps"] == 300
+    assert [e["agent_steps"] for e in r["evaluations"]] == [150, 300]
+
+
+def test_resume_with_other_arguments_is_refused(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    run(tiny_args(out, timesteps=150, evaluations=1))
+    with pytest.raises(ValueError, match="different run"):
+        run(tiny_args(out, timesteps=300, evaluations=1, seed=9), resume=True)
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"repr": "pixels", "arch": "gcn"}, "cannot be used with --arch gcn"),
+        ({"repr": "tracklets", "arch": "cnn"}, "Allowed pairs"),
+        ({"repr": "segmentation", "arch": "cnn", "drop_rate": 0.1}, "only --repr tracklets"),
+        ({"task": "prey_predator", "agents": 4}, "multiple of 3"),
+    ],
+)
+def test_incompatible_choices(tmp_path: Path, changes: dict, message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        check_args(tiny_args(tmp_path, **changes))
+
+
+def test_cli_error_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(["--repr", "pixels", "--arch", "mlp", "--out", str(tmp_path / "x")])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "Allowed pairs" in err and "Traceback" not in err
+
+
+def test_corrupt_checkpoint(tmp_path: Path) -> None:
+    bad = tmp_path / "model.zip"
+    bad.write_bytes(b"not a zip at all")
+    with pytest.raises(CheckpointError, match="not a stable-baselines3 checkpoint"):
+        load_model(bad)
+
+
+def test_truncated_checkpoint(tmp_path: Path, trained_run: Path) -> None:
+    bad = tmp_path / "model.zip"
+    with zipfile.ZipFile(trained_run / "model.zip") as src, zipfile.ZipFile(bad, "w") as dst:
+        for item in src.infolist():
+            if item.filename != "policy.pth":
+                dst.writestr(item, src.read(item))
+    with pytest.raises(CheckpointError, match="could not be loaded"):
+        load_model(bad)
+
+
+def test_missing_checkpoint(tmp_path: Path) -> None:
+    with pytest.raises(CheckpointError, match="does not exist"):
+        load_model(tmp_path / "nothing.zip")
+    with pytest.raises(CheckpointError, match=r"no model\.zip"):
+        load_model(tmp_path)
