@@ -99,7 +99,7 @@ class ColorDetector:
         self.min_area = int(min_area)
         self.connectivity = int(connectivity)
         self.single: frozenset[str] = frozenset(single)
-        self._single_class = np.array([False] + [r in self.single for r in self.roles])
+        self._multi_class = np.array([False] + [r not in self.single for r in self.roles])
         self._has_single = bool(self.single)
         self.split_area: dict[str, float] = {r: float(v) for r, v in split.items()}
         # Area of one object of each role (class id), and the area above which a blob is split.
@@ -118,12 +118,20 @@ class ColorDetector:
             self._bg_hi = np.clip(bg + self.tolerance, 0, 255).astype(np.uint8)
         # Per-channel lookup tables of role bits: a pixel's roles are the AND of its three
         # channels' entries, so classification costs three gathers whatever the palette size.
-        self._channel_bits = np.zeros((3, 256), dtype=np.uint64)
+        # Up to 8 roles fit uint8 bits, read back through a 256-entry table.
+        small = len(colours) <= 8
+        self._channel_bits = np.zeros((3, 256), dtype=np.uint8 if small else np.uint64)
         for k, colour in enumerate(colours.values()):
             for c in range(3):
                 lo, hi = max(0, colour[c] - self.tolerance), min(255, colour[c] + self.tolerance)
-                self._channel_bits[c, lo : hi + 1] |= np.uint64(1 << k)
+                self._channel_bits[c, lo : hi + 1] |= self._channel_bits.dtype.type(1 << k)
+        self._bit_lut: np.ndarray | None = None
+        if small:
+            self._bit_lut = np.zeros(256, dtype=np.uint8)
+            self._bit_lut[1 << np.arange(len(colours))] = np.arange(1, len(colours) + 1)
         self._empty = Detections.empty(self.roles)
+        self._none = np.zeros(0, dtype=np.int32)
+        self._none_cls = np.zeros(0, dtype=np.uint8)
 
     def __repr__(self) -> str:
         return (
@@ -132,70 +140,84 @@ class ColorDetector:
             f"single={sorted(self.single)!r}, connectivity={self.connectivity})"
         )
 
-    def _classify_sparse(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Flat indices of role pixels and their class ids (1 + role index)."""
+    def _classify_sparse(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Columns, rows and class ids (1 + role index) of the pixels of some role."""
         _check_image(type(self).__name__, image)
-        image = np.ascontiguousarray(image)
-        flat = image.reshape(-1, 3)
+        if not image.flags.c_contiguous:
+            image = np.ascontiguousarray(image)
         if self.background is None:
-            idx = np.arange(flat.shape[0])
-            px = flat
+            height, width = image.shape[:2]
+            y, x = np.divmod(np.arange(height * width), width)
         else:
-            is_bg = cv2.inRange(image, self._bg_lo, self._bg_hi)
-            idx = np.flatnonzero(is_bg.reshape(-1) == 0)
-            px = flat[idx]
-        bits = self._channel_bits[0, px[:, 0]]
-        bits &= self._channel_bits[1, px[:, 1]]
-        bits &= self._channel_bits[2, px[:, 2]]
-        # Tolerance boxes are disjoint (checked at construction), so at most one bit is set and
-        # frexp's exponent of 2**k is k + 1: the class id, 0 for no role.
-        cls = np.frexp(bits.astype(np.float64))[1]
+            # Most pixels are background: keep the others only, as (x, y) points.
+            points = cv2.findNonZero(cv2.bitwise_not(cv2.inRange(image, self._bg_lo, self._bg_hi)))
+            if points is None:
+                return self._none, self._none, self._none_cls
+            points = points.reshape(-1, 2)  # (N, 1, 2) in some OpenCV versions
+            x, y = points[:, 0], points[:, 1]
+        px = image[y, x]
+        tables = self._channel_bits
+        bits = tables[0][px[:, 0]]
+        bits &= tables[1][px[:, 1]]
+        bits &= tables[2][px[:, 2]]
+        # Tolerance boxes are disjoint (checked at construction), so at most one bit is set.
+        cls = self._bits_to_class(bits)
         keep = cls > 0
-        return idx[keep], cls[keep].astype(np.uint8)
+        if not keep.all():
+            x, y, cls = x[keep], y[keep], cls[keep]
+        return x, y, cls
+
+    def _bits_to_class(self, bits: np.ndarray) -> np.ndarray:
+        """Class id of each single-bit role mask, 0 for no bit."""
+        if self._bit_lut is not None:
+            return self._bit_lut[bits]
+        # The exponent frexp gives for 2**k is k + 1.
+        return np.frexp(bits.astype(np.float64))[1].astype(np.uint8)
 
     def classify(self, image: np.ndarray) -> np.ndarray:
         """Per-pixel class ids ``(H, W)`` uint8: 0 for no role, ``i`` for ``roles[i - 1]``."""
-        idx, cls = self._classify_sparse(image)
-        labels = np.zeros(image.shape[0] * image.shape[1], dtype=np.uint8)
-        labels[idx] = cls
-        return labels.reshape(image.shape[:2])
+        x, y, cls = self._classify_sparse(image)
+        labels = np.zeros(image.shape[:2], dtype=np.uint8)
+        labels[y, x] = cls
+        return labels
 
     def __call__(self, image: np.ndarray) -> Detections:
         """Detect the objects in an ``(H, W, 3)`` uint8 RGB image."""
-        idx, cls = self._classify_sparse(image)
-        if idx.size == 0:
+        x, y, cls = self._classify_sparse(image)
+        if cls.size == 0:
             return self._empty
-        height, width = image.shape[:2]
         if self._has_single:
             # A single-object role's pixels all share one label: its class id.
-            single = self._single_class[cls]
-            comp = cls.astype(np.int64)
+            multi = self._multi_class[cls]
             n = len(self.roles) + 1
-            multi = ~single
             if multi.any():
-                m_comp, m = self._components(idx[multi], cls[multi], height, width)
+                m_comp, m = self._components(x[multi], y[multi], cls[multi], image.shape[:2])
+                comp = cls.astype(np.int64)
                 comp[multi] = m_comp + n
                 n += m
+            else:
+                comp = cls
         else:
-            comp, n = self._components(idx, cls, height, width)
-        y, x = np.divmod(idx, width)
+            comp, n = self._components(x, y, cls, image.shape[:2])
         area = np.bincount(comp, minlength=n)
-        sum_x = np.bincount(comp, weights=x, minlength=n)
-        sum_y = np.bincount(comp, weights=y, minlength=n)
+        sums = np.empty((n, 2))
+        sums[:, 0] = np.bincount(comp, weights=x, minlength=n)
+        sums[:, 1] = np.bincount(comp, weights=y, minlength=n)
         role = np.zeros(n, dtype=np.int64)
         role[comp] = cls
-        keep = (area >= self.min_area) & (role > 0)
-        xy = np.stack((sum_x, sum_y), axis=1)
-        xy /= np.maximum(area, 1)[:, None]
+        # Labels that hold no pixel have area 0, below min_area >= 1.
+        keep = area >= self.min_area
         if self.split_area:
             big = np.flatnonzero(keep & (area > self._split_above[role]))
             if big.size:
-                return self._split_blobs(xy, role, keep, big, comp, x, y, area)
-        return Detections.trusted(xy[keep], role[keep] - 1, self.roles)
+                return self._split_blobs(sums, role, keep, big, comp, x, y, area)
+        xy = sums[keep]
+        xy /= area[keep][:, None]
+        return Detections.trusted(xy, role[keep] - 1, self.roles)
 
     def _split_blobs(
         self,
-        xy: np.ndarray,
+        sums: np.ndarray,
         role: np.ndarray,
         keep: np.ndarray,
         big: np.ndarray,
@@ -204,10 +226,10 @@ class ColorDetector:
         y: np.ndarray,
         area: np.ndarray,
     ) -> Detections:
-        """Replace each oversized blob by as many detections as objects it holds (k-means)."""
+        """Replace each oversized blob by as many detections as objects it holds."""
         keep = keep.copy()
         keep[big] = False
-        parts_xy, parts_role = [xy[keep]], [role[keep]]
+        parts_xy, parts_role = [sums[keep] / area[keep][:, None]], [role[keep]]
         for c in big.tolist():
             n_parts = max(2, int(np.rint(area[c] / self._unit_area[role[c]])))
             pixels = np.stack((x[comp == c], y[comp == c]), axis=1).astype(np.float64)
@@ -218,36 +240,35 @@ class ColorDetector:
         )
 
     def _components(
-        self, idx: np.ndarray, cls: np.ndarray, height: int, width: int
+        self, x: np.ndarray, y: np.ndarray, cls: np.ndarray, shape: tuple[int, int]
     ) -> tuple[np.ndarray, int]:
         """Connected component of each role pixel, per role; returns labels and their count."""
-        labels = np.zeros(height * width, dtype=np.uint8)
-        labels[idx] = cls
-        labels = labels.reshape(height, width)
+        labels = np.zeros(shape, dtype=np.uint8)
+        labels[y, x] = cls
         # One pass over all roles' pixels at once; only blobs where two roles touch need a
         # second, per-role pass.
         n, components = cv2.connectedComponents(labels, connectivity=self.connectivity)
-        comp = components.reshape(-1)[idx].astype(np.int64)
+        comp = components[y, x]
+        if not (cls != cls[0]).any():
+            return comp, n
         stride = len(self.roles) + 1
         per_comp = np.bincount(comp * stride + cls, minlength=n * stride).reshape(n, stride)
         mixed = np.count_nonzero(per_comp, axis=1) > 1
         if mixed.any():
+            # Per-role components of the mixed blobs' bounding box, in one pass: each role's
+            # mask of the box sits in its own column band, bands one empty column apart.
             inside = mixed[comp]
-            where = idx[inside]
-            y, x = np.divmod(where, width)
-            y0, x0 = int(y.min()), int(x.min())
-            crop = labels[y0 : int(y.max()) + 1, x0 : int(x.max()) + 1]
-            local = (y - y0) * crop.shape[1] + (x - x0)
-            inside_cls = cls[inside]
-            relabelled = np.empty(where.shape, dtype=np.int64)
-            for k in np.flatnonzero(per_comp[mixed].any(axis=0)).tolist():
-                m, sub = cv2.connectedComponents(
-                    (crop == k).view(np.uint8), connectivity=self.connectivity
-                )
-                pick = inside_cls == k
-                relabelled[pick] = n + sub.reshape(-1)[local[pick]]
-                n += m
-            comp[inside] = relabelled
+            ys, xs, inside_cls = y[inside], x[inside], cls[inside]
+            y0, x0 = int(ys.min()), int(xs.min())
+            crop = labels[y0 : int(ys.max()) + 1, x0 : int(xs.max()) + 1]
+            roles = np.flatnonzero(per_comp[mixed].any(axis=0)).astype(np.uint8)
+            h, w = crop.shape
+            bands = np.zeros((h, roles.size, w + 1), dtype=np.uint8)
+            np.equal(crop[:, None, :], roles[None, :, None], out=bands[:, :, :w].view(bool))
+            m, sub = cv2.connectedComponents(bands.reshape(h, -1), connectivity=self.connectivity)
+            band = np.searchsorted(roles, inside_cls)
+            comp[inside] = n + sub[ys - y0, band * (w + 1) + xs - x0]
+            n += m
         return comp, n
 
 

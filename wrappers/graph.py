@@ -47,15 +47,20 @@ class TrackletGraphs:
         self.history = int(history)
         self.frame_size = len(self.categories) + len(GEOMETRY)
         self.node_size = self.frame_size * self.history
-        self._is_team = np.array([r in self.team_roles for r in self.roles])
         self._geo = 2 + len(self.other_roles)
-        # Rows of the role one-hot of the non-team roles, indexed by role.
-        self._one_hot = np.zeros((len(self.roles), len(self.other_roles)), dtype=np.float32)
-        for j, r in enumerate(self.other_roles):
-            self._one_hot[self.roles.index(r), j] = 1.0
+        # Per role, the leading columns of a born track: born, team, one-hot of non-team roles.
+        self._template = np.zeros((len(self.roles), self._geo), dtype=np.float32)
+        self._template[:, 0] = 1.0
+        for i, r in enumerate(self.roles):
+            if r in self.team_roles:
+                self._template[i, 1] = 1.0
+            else:
+                self._template[i, 2 + self.other_roles.index(r)] = 1.0
         # (u, v) in [0, 1]^2 -> (x, y, d_left, d_right, d_top, d_bottom).
         self._affine = np.array([[2, 0, 1, -1, 0, 0], [0, 2, 0, 0, 1, -1]], dtype=np.float64)
-        self._offset = np.array([-1, -1, 0, 1, 0, 1], dtype=np.float64)
+        self._offset = np.array([-1, -1, 0, 1, 0, 1], dtype=np.float32)
+        self._affine_size = (0, 0)
+        self._affine_scaled = self._affine
         self._rows: np.ndarray | None = None
         self._rows_cache = np.arange(0)
 
@@ -80,17 +85,21 @@ class TrackletGraphs:
         t = len(state)
         rows = np.zeros((t + 1, self.frame_size), dtype=np.float32)
         body = rows[:t]
-        born = state.born
-        body[:, 0] = born
-        body[:, 1] = self._is_team[state.role]
-        body[:, 2 : self._geo] = self._one_hot[state.role]
-        # x, y in [-1, 1] and the four edge distances in [0, 1] are affine in (u, v).
-        uv = state.xy * (1.0 / max(width - 1, 1), 1.0 / max(height - 1, 1))
-        body[:, self._geo : self._geo + 6] = uv @ self._affine + self._offset
+        body[:, : self._geo] = self._template[state.role]
+        body[:, self._geo : self._geo + 6] = state.xy @ self._affine_for(height, width)
+        body[:, self._geo : self._geo + 6] += self._offset
         body[:, -1] = state.seen
-        if not born.all():
-            body[~born] = 0.0
+        if not state.born.all():
+            body[~state.born] = 0.0
         return rows
+
+    def _affine_for(self, height: int, width: int) -> np.ndarray:
+        """``(2, 6)``: pixel (x, y) -> (x, y, d_left, d_right, d_top, d_bottom), scaled."""
+        if self._affine_size != (height, width):
+            scale = np.array([[1.0 / max(width - 1, 1)], [1.0 / max(height - 1, 1)]])
+            self._affine_scaled = self._affine * scale
+            self._affine_size = (height, width)
+        return self._affine_scaled
 
     def reset(self, state: TrackState, height: int, width: int) -> None:
         """Start a new episode's history, filled with copies of its first frame."""
@@ -138,9 +147,13 @@ class TrackletGraphs:
         else:
             dist[np.flatnonzero(known), ego[known]] = -1.0
         order = np.argsort(dist, axis=1, kind="stable")[:, :k1]
-        index = np.full((a, k1), t, dtype=np.int64)
-        index[:, : order.shape[1]] = order
-        index[:, : order.shape[1]][np.isinf(dist[self._agent_rows(a)[:, None], order])] = t
+        if order.shape[1] == k1:
+            index = order
+        else:
+            index = np.full((a, k1), t, dtype=np.int64)
+            index[:, : order.shape[1]] = order
+        if not state.born.all():
+            index[:, : order.shape[1]][np.isinf(dist[self._agent_rows(a)[:, None], order])] = t
         if not everyone:
             index[~known, 1:] = index[~known, :-1]
             index[~known, 0] = t

@@ -124,52 +124,61 @@ def update_tracks(
             last matched ones.
     """
     _check_detections(detections)
-    if detections.role_names != state.role_names:
+    if detections.role_names is not state.role_names and detections.role_names != state.role_names:
         raise ValueError(
             f"Tracker: detections have roles {detections.role_names!r} but the tracks have "
             f"{state.role_names!r}; a detector must keep one role vocabulary"
         )
     t, m = len(state), len(detections)
-    size = max(t, m)
-    # Rows are tracks, columns detections; the zero padding is the surrogate matches.
-    cost = np.zeros((size, size))
+    # Rows are tracks, columns detections; zero padding to a square is the surrogate matches.
     if t and m:
         origin = state.xy
         if motion == "constant_velocity":
             origin = origin + state.velocity * (state.missed + 1)[:, None]
         diff = origin[:, None, :] - detections.xy[None, :, :]
         block = np.einsum("tmk,tmk->tm", diff, diff)
-        block += role_cost[state.role[:, None], detections.roles[None, :]]
-        unborn = np.flatnonzero(~state.born)
-        if unborn.size:
+        block += role_cost[state.role[:, None], detections.roles]
+        if not state.born.all():
+            unborn = np.flatnonzero(~state.born)
             base = role_cost.max() if birth_cost is None else birth_cost
             # A tiny rising cost, so that the earliest unborn track is born first.
             block[unborn] = (base + 1e-3 * np.arange(unborn.size))[:, None]
-        cost[:t, :m] = block
-    _, cols = linear_sum_assignment(cost)
-    # rows is 0..size-1 in order, so cols[:t] is each track's column.
-    match = cols[:t]
+        if t == m:
+            cost = block
+        else:
+            cost = np.zeros((max(t, m), max(t, m)))
+            cost[:t, :m] = block
+    else:
+        cost = np.zeros((max(t, m), max(t, m)))
+    # Rows come back as 0..size-1 in order, so the first t columns are the tracks' matches.
+    match = linear_sum_assignment(cost)[1][:t]
     hit = match < m
-    det = match[hit]
-    xy = state.xy.copy()
-    xy[hit] = detections.xy[det]
-    role = state.role.copy()
-    role[hit] = detections.roles[det]
-    missed = np.where(hit, 0, state.missed + 1)
-    velocity = state.velocity.copy()
-    again = hit & state.seen
-    velocity[again] = xy[again] - state.xy[again]
-    velocity[hit & ~state.seen] = 0.0
+    if motion == "constant_velocity":
+        velocity = state.velocity.copy()
+    else:
+        velocity = state.velocity  # unused: shared, never written
+    if hit.all():
+        xy, role = detections.xy[match], detections.roles[match]
+        missed, detection, born = np.zeros(t, np.int64), match, hit
+        if motion == "constant_velocity":
+            again = state.seen
+            velocity[again] = xy[again] - state.xy[again]
+            velocity[~again] = 0.0
+    else:
+        det = match[hit]
+        xy = state.xy.copy()
+        xy[hit] = detections.xy[det]
+        role = state.role.copy()
+        role[hit] = detections.roles[det]
+        missed = np.where(hit, 0, state.missed + 1)
+        detection = np.where(hit, match, -1)
+        born = state.born | hit
+        if motion == "constant_velocity":
+            again = hit & state.seen
+            velocity[again] = xy[again] - state.xy[again]
+            velocity[hit & ~state.seen] = 0.0
     return TrackState(
-        xy,
-        role,
-        hit,
-        state.born | hit,
-        missed,
-        np.where(hit, match, -1),
-        velocity,
-        state.frame + 1,
-        state.role_names,
+        xy, role, hit, born, missed, detection, velocity, state.frame + 1, state.role_names
     )
 
 
