@@ -2,6 +2,22 @@
 
 This package never imports ``vmpe``: an env tells the wrappers what they need through plain data
 (a palette of role colours, a label-map function, ground truth in ``infos``).
+
+Pipeline (Liu et al., IROS 2021, section IV.A): ``image -> detector -> Detections -> Tracker ->
+TrackState -> TrackletGraphs -> per-agent K-nearest graph``. Typical use::
+
+    import vmpe.cooperative_navigation_v0 as nav
+    from wrappers import ColorDetector, SegmentationWrapper, SemanticTrackletWrapper
+
+    env = nav.parallel_env(N=6)
+    tracklets = SemanticTrackletWrapper(env, ColorDetector(env.unwrapped.palette))
+    # Faster and robust to occluders: each agent colour is one object.
+    detector = ColorDetector(env.unwrapped.palette, single=env.possible_agents)
+    segmentation = SegmentationWrapper(nav.parallel_env(N=6), one_hot=True)
+
+For an env without one colour per agent (mpe2, say), give a palette per role and
+``ego=ego_by_order(role, env.possible_agents)``; for images from ``env.render()`` pass
+``image_source="render"``.
 """
 
 from wrappers.color_detector import ColorDetector

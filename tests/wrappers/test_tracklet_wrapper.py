@@ -251,3 +251,21 @@ def test_bad_envs_and_detectors_are_named() -> None:
     )
     with pytest.raises(TypeError, match="allowed: an RGB ndarray of shape \\(H, W, 3\\)"):
         bad_image.reset(seed=0)
+
+
+def test_spaces_feed_stable_baselines3_extractors() -> None:
+    torch = pytest.importorskip("torch")
+    torch_layers = pytest.importorskip("stable_baselines3.common.torch_layers")
+    preprocessing = pytest.importorskip("stable_baselines3.common.preprocessing")
+    for obs_format in ("dict", "box"):
+        env = wrap(make_task("cooperative_push_v0", N=3), obs_format=obs_format)
+        obs, _ = env.reset(seed=0)
+        space = env.observation_space("agent_0")
+        if obs_format == "dict":
+            extractor = torch_layers.CombinedExtractor(space)
+            batch = {k: torch.as_tensor(v[None]) for k, v in obs["agent_0"].items()}
+        else:
+            extractor = torch_layers.FlattenExtractor(space)
+            batch = torch.as_tensor(obs["agent_0"][None])
+        features = extractor(preprocessing.preprocess_obs(batch, space))
+        assert features.shape == (1, extractor.features_dim)
