@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tests.baselines.conftest import TINY_CLI, run_cli
+from baselines_testing import TINY_CLI, run_cli
 
 
 def test_train_and_evaluate_cli(tmp_path: Path) -> None:

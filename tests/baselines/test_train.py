@@ -7,11 +7,11 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from baselines_testing import tiny_args
 
 from baselines.checkpoints import CheckpointError, load_model
 from baselines.config import check_args
 from baselines.train import main, run
-from tests.baselines.conftest import tiny_args
 
 
 def test_results_record_every_evaluation(trained_run: Path) -> None:
