@@ -37,14 +37,22 @@ def record(n_frames: int, seed: int = 0) -> tuple[object, list[np.ndarray]]:
 
 
 def median_us(fn: Callable[[], None], n: int, repeats: int) -> float:
-    """Median over ``repeats`` of the wall time of ``fn()`` divided by ``n``, in microseconds."""
+    """Median over ``repeats`` of the wall time of ``fn()`` divided by ``n``, in microseconds.
+
+    The best repeat is kept in ``BEST`` too: on a machine shared with other work it is the
+    closer estimate of the uncontended cost.
+    """
     fn()  # warm-up
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
         fn()
         times.append((time.perf_counter() - start) / n * 1e6)
+    BEST.append(min(times))
     return statistics.median(times)
+
+
+BEST: list[float] = []
 
 
 def pipeline(env: object, frames: list[np.ndarray], single: bool, repeats: int) -> dict[str, float]:
@@ -126,10 +134,13 @@ def main() -> None:
     print(f"navigation N=6, 84x84, {len(frames)} frames, median of {args.repeats} repeats")
     for single in (False, True):
         name = "ColorDetector(palette, single=agents)" if single else "ColorDetector(palette)"
+        BEST.clear()
         costs = pipeline(env, frames, single, args.repeats)
+        best = dict(zip(costs, BEST, strict=True))
         print(
             f"  {name:40s} us/frame: detect {costs['detect']:6.1f}  track {costs['track']:5.1f}"
             f"  graph (6 agents) {costs['graph']:5.1f}  total {costs['total']:6.1f}"
+            f"  (best repeat: total {best['total']:6.1f})"
         )
     for module in (cooperative_navigation_v0, prey_predator_v0, cooperative_push_v0):
         name = module.__name__.split(".")[-1]
@@ -146,13 +157,16 @@ def main() -> None:
             detector = ColorDetector(inner.unwrapped.palette, single=inner.possible_agents)
             return SemanticTrackletWrapper(inner, detector)
 
+        BEST.clear()
         figures = [
             steps_per_second(make, args.steps, args.repeats)
             for make in (raw, wrapped, wrapped_single)
         ]
+        best = [1e6 / b for b in BEST]
         print(
             f"  {name:26s} N=6 steps/s: raw {figures[0]:7.0f}  wrapped {figures[1]:7.0f}"
             f"  wrapped(single=agents) {figures[2]:7.0f}"
+            f"  (best repeats: {best[0]:.0f} / {best[1]:.0f} / {best[2]:.0f})"
         )
 
 

@@ -140,50 +140,54 @@ class ColorDetector:
             f"single={sorted(self.single)!r}, connectivity={self.connectivity})"
         )
 
-    def _classify_sparse(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Columns, rows and class ids (1 + role index) of the pixels of some role."""
+    def _classify_sparse(
+        self, image: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Flat indices, columns, rows and class ids (1 + role index) of the role pixels."""
         _check_image(type(self).__name__, image)
         if not image.flags.c_contiguous:
             image = np.ascontiguousarray(image)
         if self.background is None:
             height, width = image.shape[:2]
-            y, x = np.divmod(np.arange(height * width), width)
+            idx = np.arange(height * width)
+            y, x = np.divmod(idx, width)
         else:
             # Most pixels are background: keep the others only, as (x, y) points.
             points = cv2.findNonZero(cv2.bitwise_not(cv2.inRange(image, self._bg_lo, self._bg_hi)))
             if points is None:
-                return self._none, self._none, self._none_cls
+                return self._none, self._none, self._none, self._none_cls
             points = points.reshape(-1, 2)  # (N, 1, 2) in some OpenCV versions
             x, y = points[:, 0], points[:, 1]
-        px = image[y, x]
+            idx = y * image.shape[1] + x
+        px = np.take(image.reshape(-1, 3), idx, axis=0)
         tables = self._channel_bits
-        bits = tables[0][px[:, 0]]
-        bits &= tables[1][px[:, 1]]
-        bits &= tables[2][px[:, 2]]
+        bits = np.take(tables[0], px[:, 0])
+        bits &= np.take(tables[1], px[:, 1])
+        bits &= np.take(tables[2], px[:, 2])
         # Tolerance boxes are disjoint (checked at construction), so at most one bit is set.
         cls = self._bits_to_class(bits)
         keep = cls > 0
         if not keep.all():
-            x, y, cls = x[keep], y[keep], cls[keep]
-        return x, y, cls
+            idx, x, y, cls = idx[keep], x[keep], y[keep], cls[keep]
+        return idx, x, y, cls
 
     def _bits_to_class(self, bits: np.ndarray) -> np.ndarray:
         """Class id of each single-bit role mask, 0 for no bit."""
         if self._bit_lut is not None:
-            return self._bit_lut[bits]
+            return np.take(self._bit_lut, bits)
         # The exponent frexp gives for 2**k is k + 1.
         return np.frexp(bits.astype(np.float64))[1].astype(np.uint8)
 
     def classify(self, image: np.ndarray) -> np.ndarray:
         """Per-pixel class ids ``(H, W)`` uint8: 0 for no role, ``i`` for ``roles[i - 1]``."""
-        x, y, cls = self._classify_sparse(image)
-        labels = np.zeros(image.shape[:2], dtype=np.uint8)
-        labels[y, x] = cls
-        return labels
+        idx, _, _, cls = self._classify_sparse(image)
+        labels = np.zeros(image.shape[0] * image.shape[1], dtype=np.uint8)
+        labels[idx] = cls
+        return labels.reshape(image.shape[:2])
 
     def __call__(self, image: np.ndarray) -> Detections:
         """Detect the objects in an ``(H, W, 3)`` uint8 RGB image."""
-        x, y, cls = self._classify_sparse(image)
+        idx, x, y, cls = self._classify_sparse(image)
         if cls.size == 0:
             return self._empty
         if self._has_single:
@@ -191,14 +195,16 @@ class ColorDetector:
             multi = self._multi_class[cls]
             n = len(self.roles) + 1
             if multi.any():
-                m_comp, m = self._components(x[multi], y[multi], cls[multi], image.shape[:2])
+                m_comp, m = self._components(
+                    idx[multi], x[multi], y[multi], cls[multi], image.shape[:2]
+                )
                 comp = cls.astype(np.int64)
                 comp[multi] = m_comp + n
                 n += m
             else:
                 comp = cls
         else:
-            comp, n = self._components(x, y, cls, image.shape[:2])
+            comp, n = self._components(idx, x, y, cls, image.shape[:2])
         area = np.bincount(comp, minlength=n)
         sums = np.empty((n, 2))
         sums[:, 0] = np.bincount(comp, weights=x, minlength=n)
@@ -240,15 +246,21 @@ class ColorDetector:
         )
 
     def _components(
-        self, x: np.ndarray, y: np.ndarray, cls: np.ndarray, shape: tuple[int, int]
+        self,
+        idx: np.ndarray,
+        x: np.ndarray,
+        y: np.ndarray,
+        cls: np.ndarray,
+        shape: tuple[int, int],
     ) -> tuple[np.ndarray, int]:
         """Connected component of each role pixel, per role; returns labels and their count."""
-        labels = np.zeros(shape, dtype=np.uint8)
-        labels[y, x] = cls
+        labels = np.zeros(shape[0] * shape[1], dtype=np.uint8)
+        labels[idx] = cls
+        labels = labels.reshape(shape)
         # One pass over all roles' pixels at once; only blobs where two roles touch need a
         # second, per-role pass.
         n, components = cv2.connectedComponents(labels, connectivity=self.connectivity)
-        comp = components[y, x]
+        comp = np.take(components.reshape(-1), idx)
         if not (cls != cls[0]).any():
             return comp, n
         stride = len(self.roles) + 1
