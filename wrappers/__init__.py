@@ -20,7 +20,7 @@ For an env without one colour per agent (mpe2, say), give a palette per role and
 ``image_source="render"``.
 """
 
-from wrappers.color_detector import ColorDetector
+from wrappers.color_detector import ColorDetector, typical_areas
 from wrappers.detections import Detections
 from wrappers.drawing import draw_tracks, draw_wrapper, record_episode, save_gif, save_png
 from wrappers.ego import EgoByOrder, ego_by_order
@@ -56,5 +56,6 @@ __all__ = [
     "role_cost_matrix",
     "save_gif",
     "save_png",
+    "typical_areas",
     "update_tracks",
 ]

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Collection, Mapping, Sequence
+from collections.abc import Collection, Iterable, Mapping, Sequence
 
 import cv2
 import numpy as np
@@ -12,10 +12,11 @@ from wrappers.palette import RGB, check_color, check_palette, check_separated
 
 _MAX_ROLES = 63  # role bits live in one uint64 per pixel; bit 63 is never used
 
-SPLIT_AREA_RATIO = 1.35
-"""A ``split_area`` role's blob is split above this many single-object areas. A single small disc's
-pixel count varies by up to about 20% with its sub-pixel centre, so the margin keeps whole discs
-whole; pairs that overlap more than this stay one detection."""
+SPLIT_AREA_RATIO = 1.3
+"""A ``split_area`` role's blob is split above this many single-object areas. The pixel count of
+one small disc varies by up to about 20% above its median with the sub-pixel centre (vmpe's
+2.5 px prey: 23 to 32 px, median 27), so whole discs stay whole; pairs that overlap so much that
+their union is smaller stay one detection."""
 
 
 class ColorDetector:
@@ -40,7 +41,7 @@ class ColorDetector:
         single: roles with at most one object each.
         connectivity: 4 or 8, the pixel neighbourhood that joins a blob.
         split_area: ``{role: pixels of one object as drawn}`` for roles whose objects can overlap
-            each other (not ``single`` ones), e.g. the median blob area of that role: a blob
+            each other (not ``single`` ones), e.g. from :func:`typical_areas`: a blob
             with more than ``SPLIT_AREA_RATIO`` times that area is split into as many
             detections as the area ratio says (at least two; two from the blob's moments, more
             by k-means), so the tracker keeps both identities.
@@ -187,9 +188,33 @@ class ColorDetector:
 
     def __call__(self, image: np.ndarray) -> Detections:
         """Detect the objects in an ``(H, W, 3)`` uint8 RGB image."""
+        blobs = self._blobs(image)
+        if blobs is None:
+            return self._empty
+        comp, x, y, area, sums, role, keep = blobs
+        if self.split_area:
+            big = np.flatnonzero(keep & (area > self._split_above[role]))
+            if big.size:
+                return self._split_blobs(sums, role, keep, big, comp, x, y, area)
+        xy = sums[keep]
+        xy /= area[keep][:, None]
+        return Detections.trusted(xy, role[keep] - 1, self.roles)
+
+    def blob_areas(self, image: np.ndarray) -> dict[str, list[int]]:
+        """Pixel area of every blob (before any split) by role, e.g. to choose ``split_area``."""
+        out: dict[str, list[int]] = {r: [] for r in self.roles}
+        blobs = self._blobs(image)
+        if blobs is not None:
+            _, _, _, area, _, role, keep = blobs
+            for r, a in zip(role[keep].tolist(), area[keep].tolist(), strict=True):
+                out[self.roles[r - 1]].append(int(a))
+        return out
+
+    def _blobs(self, image: np.ndarray) -> tuple[np.ndarray, ...] | None:
+        """Label, x, y of each role pixel; area, coordinate sums, class id, kept flag per label."""
         idx, x, y, cls = self._classify_sparse(image)
         if cls.size == 0:
-            return self._empty
+            return None
         if self._has_single:
             # A single-object role's pixels all share one label: its class id.
             multi = self._multi_class[cls]
@@ -212,14 +237,7 @@ class ColorDetector:
         role = np.zeros(n, dtype=np.int64)
         role[comp] = cls
         # Labels that hold no pixel have area 0, below min_area >= 1.
-        keep = area >= self.min_area
-        if self.split_area:
-            big = np.flatnonzero(keep & (area > self._split_above[role]))
-            if big.size:
-                return self._split_blobs(sums, role, keep, big, comp, x, y, area)
-        xy = sums[keep]
-        xy /= area[keep][:, None]
-        return Detections.trusted(xy, role[keep] - 1, self.roles)
+        return comp, x, y, area, sums, role, area >= self.min_area
 
     def _split_blobs(
         self,
@@ -282,6 +300,20 @@ class ColorDetector:
             comp[inside] = n + sub[ys - y0, band * (w + 1) + xs - x0]
             n += m
         return comp, n
+
+
+def typical_areas(detector: ColorDetector, images: Iterable[np.ndarray]) -> dict[str, float]:
+    """Median blob area of each role that is not ``single``, over ``images``.
+
+    A value for ``ColorDetector(split_area=...)``: the median ignores the rarer merged,
+    occluded or clipped blobs. Roles never seen are left out.
+    """
+    areas: dict[str, list[int]] = {r: [] for r in detector.roles if r not in detector.single}
+    for image in images:
+        for role, values in detector.blob_areas(image).items():
+            if role in areas:
+                areas[role].extend(values)
+    return {role: float(np.median(v)) for role, v in areas.items() if v}
 
 
 def _two_discs(points: np.ndarray) -> np.ndarray:

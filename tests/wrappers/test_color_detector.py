@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from wrappers_testing import PALETTE, draw_scene
 
-from wrappers import ColorDetector, Detections
+from wrappers import ColorDetector, Detections, typical_areas
 
 AGENT, LANDMARK = PALETTE["agent_0"], PALETTE["landmark"]
 
@@ -163,3 +163,19 @@ def test_bad_construction_is_named(palette: object, kwargs: dict, error: type, m
 def test_bad_images_are_named(image: object) -> None:
     with pytest.raises(TypeError, match="ColorDetector: image must"):
         ColorDetector(PALETTE)(image)  # type: ignore[arg-type]
+
+
+def test_blob_areas_and_typical_areas() -> None:
+    rng = np.random.default_rng(3)
+    frames = []
+    for _ in range(5):
+        centres = np.array([[15.0, 15.0], [45.0, 15.0], [15.0, 60.0], [60.0, 60.0]])
+        centres += rng.uniform(-0.5, 0.5, centres.shape)
+        frames.append(draw_scene(centres, [4.0, 2.5, 2.5, 2.5], [AGENT, *[LANDMARK] * 3]))
+    detector = ColorDetector(PALETTE, single=["agent_0"])
+    areas = detector.blob_areas(frames[0])
+    assert len(areas["landmark"]) == 3 and len(areas["agent_0"]) == 1 and areas["agent_1"] == []
+    assert 40 <= areas["agent_0"][0] <= 60 and all(15 <= a <= 25 for a in areas["landmark"])
+    typical = typical_areas(detector, frames)
+    assert set(typical) == {"landmark"}  # single roles and unseen roles are left out
+    assert 15 <= typical["landmark"] <= 25

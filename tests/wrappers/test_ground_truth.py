@@ -2,7 +2,8 @@
 
 Detections come from ``ColorDetector`` on the observed image, configured from plain data the env
 gives: its palette, its agents (one object per agent colour: ``single``), and, for the other
-roles, the pixel area of one object measured from the label map (``split_area``). Tracks are
+roles, the median blob area in the images of a few other episodes (``split_area`` from
+``typical_areas``): pixels only, as for an env without ground truth. Tracks are
 matched to the visible ground-truth objects per frame by CLEAR-MOT (``wrappers.MotCounter``,
 3 px threshold); the position error is over matched seen tracks, the switch rate per 1,000
 ground-truth object-frames.
@@ -14,35 +15,21 @@ import numpy as np
 import pytest
 from vmpe_tasks import TASKS, make_task
 
-from wrappers import ColorDetector, MotCounter, Tracker
+from wrappers import ColorDetector, MotCounter, Tracker, typical_areas
 
 EPISODES = 100
 
 
-def role_areas(env) -> dict[str, float]:
-    """Drawn pixel area of one object of each non-agent role, from a few reset label maps."""
-    areas: dict[str, list[float]] = {}
-    for seed in range(7):
-        _, infos = env.reset(seed=1000 + seed)
-        objects = infos[env.agents[0]]["objects"]
-        labels, names = env.unwrapped.render_labels()
-        for role in set(objects["role"]) - set(env.possible_agents):
-            count = sum(
-                1
-                for r, v in zip(objects["role"], objects["visible"], strict=True)
-                if r == role and v
-            )
-            area = np.count_nonzero(labels == names.index(role)) / max(count, 1)
-            areas.setdefault(role, []).append(area)
-    # The median ignores frames where discs of a role overlap or stick out of the image.
-    return {role: float(np.median(a)) for role, a in areas.items()}
+def reset_frames(env, n: int = 20) -> list:
+    """Observed images of ``n`` fresh episodes (seeds apart from the evaluated ones)."""
+    return [next(iter(env.reset(seed=1000 + s)[0].values())) for s in range(n)]
 
 
 def evaluate(task: str, episodes: int) -> MotCounter:
     env = make_task(task, N=6)
-    detector = ColorDetector(
-        env.unwrapped.palette, single=env.possible_agents, split_area=role_areas(env)
-    )
+    plain = ColorDetector(env.unwrapped.palette, single=env.possible_agents)
+    areas = typical_areas(plain, reset_frames(env))
+    detector = ColorDetector(env.unwrapped.palette, single=env.possible_agents, split_area=areas)
     tracker = Tracker()
     mot = MotCounter(max_distance=3.0)
     rng = np.random.default_rng(TASKS.index(task))
