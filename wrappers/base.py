@@ -53,6 +53,16 @@ class ObservationWrapperBase(ParallelEnv):
         """The wrapped env's state space (``AttributeError`` where it has none)."""
         return self.env.state_space
 
+    @property
+    def observation_spaces(self) -> dict[str, gymnasium.spaces.Space]:
+        """Every agent's observation space (a copy of the mapping; the spaces are shared)."""
+        return dict(self._observation_spaces)
+
+    @property
+    def action_spaces(self) -> dict[str, gymnasium.spaces.Space]:
+        """Every agent's action space (a copy of the mapping; the spaces are shared)."""
+        return dict(self._action_spaces)
+
     def observation_space(self, agent: str) -> gymnasium.spaces.Space:
         """This wrapper's observation space of ``agent`` (built once, the same object)."""
         return self._observation_spaces[agent]

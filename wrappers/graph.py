@@ -136,7 +136,8 @@ class TrackletGraphs:
             origin = state.xy[ego]
         else:
             centre = np.array([(width - 1) / 2.0, (height - 1) / 2.0])
-            origin = np.where(known[:, None], state.xy[np.maximum(ego, 0)], centre)
+            origin = np.tile(centre, (a, 1))
+            origin[known] = state.xy[ego[known]]
         diff = state.xy[None, :, :] - origin[:, None, :]
         dist = np.einsum("atk,atk->at", diff, diff)
         if not state.born.all():

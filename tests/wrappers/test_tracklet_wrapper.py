@@ -269,3 +269,17 @@ def test_spaces_feed_stable_baselines3_extractors() -> None:
             batch = torch.as_tensor(obs["agent_0"][None])
         features = extractor(preprocessing.preprocess_obs(batch, space))
         assert features.shape == (1, extractor.features_dim)
+
+
+def test_a_first_frame_without_objects_gives_masked_padding() -> None:
+    blank = Returns(Detections.empty(tuple(PALETTE)))
+    env = SemanticTrackletWrapper(DiscEnv(), blank, k=3)
+    obs, _ = env.reset(seed=0)
+    assert len(env.tracks) == 0 and env.ego_tracks.tolist() == [-1, -1, -1]
+    for agent in env.possible_agents:
+        assert not obs[agent]["mask"].any() and not obs[agent]["nodes"].any()
+        assert env.observation_space(agent).contains(obs[agent])
+    obs, *_ = env.step(dict.fromkeys(env.agents, 0))
+    assert not obs["agent_0"]["mask"].any()
+    assert env.observation_spaces["agent_0"] is env.observation_space("agent_0")
+    assert env.action_spaces["agent_0"] is env.action_space("agent_0")
