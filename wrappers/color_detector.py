@@ -7,6 +7,7 @@ from collections.abc import Collection, Iterable, Mapping, Sequence
 import cv2
 import numpy as np
 
+from wrappers.blob_split import split_blob
 from wrappers.detections import Detections
 from wrappers.palette import RGB, check_color, check_palette, check_separated
 
@@ -257,7 +258,7 @@ class ColorDetector:
         for c in big.tolist():
             n_parts = max(2, int(np.rint(area[c] / self._unit_area[role[c]])))
             pixels = np.stack((x[comp == c], y[comp == c]), axis=1).astype(np.float64)
-            parts_xy.append(_two_discs(pixels) if n_parts == 2 else _kmeans(pixels, n_parts))
+            parts_xy.append(split_blob(pixels, n_parts))
             parts_role.append(np.full(n_parts, role[c]))
         return Detections.trusted(
             np.concatenate(parts_xy), np.concatenate(parts_role) - 1, self.roles
@@ -314,41 +315,6 @@ def typical_areas(detector: ColorDetector, images: Iterable[np.ndarray]) -> dict
             if role in areas:
                 areas[role].extend(values)
     return {role: float(np.median(v)) for role, v in areas.items() if v}
-
-
-def _two_discs(points: np.ndarray) -> np.ndarray:
-    """Centres of two equal discs whose union is ``points`` ``(n, 2)``, from its moments.
-
-    Along the line through both centres the variance is ``r^2 / 4 + h^2`` (``h`` half their
-    distance), across it ``r^2 / 4``: so ``h^2`` is the difference of the two eigenvalues of the
-    pixel covariance, whatever the overlap and without knowing ``r``.
-    """
-    centre = points.mean(axis=0)
-    values, vectors = np.linalg.eigh(np.cov(points, rowvar=False))
-    half = np.sqrt(max(values[1] - values[0], 0.0))
-    return centre + np.array([[-half], [half]]) * vectors[:, 1]
-
-
-def _kmeans(points: np.ndarray, k: int, iterations: int = 10) -> np.ndarray:
-    """Centres of ``k`` clusters of ``points`` ``(n, 2)``, seeded along the principal axis."""
-    centre = points.mean(axis=0)
-    offsets = points - centre
-    _, _, vt = np.linalg.svd(offsets, full_matrices=False)
-    along = offsets @ vt[0]
-    quantiles = (np.arange(k) + 0.5) / k
-    centres = centre + np.quantile(along, quantiles)[:, None] * vt[0][None, :]
-    for _ in range(iterations):
-        nearest = np.argmin(((points[:, None, :] - centres[None]) ** 2).sum(-1), axis=1)
-        counts = np.bincount(nearest, minlength=k)
-        if np.any(counts == 0):
-            break
-        updated = np.stack(
-            [np.bincount(nearest, points[:, d], minlength=k) / counts for d in range(2)], axis=1
-        )
-        if np.allclose(updated, centres):
-            break
-        centres = updated
-    return centres
 
 
 def _check_image(who: str, image: object) -> None:
