@@ -11,8 +11,9 @@ TrackState -> TrackletGraphs -> per-agent K-nearest graph``. Typical use::
 
     env = nav.parallel_env(N=6)
     tracklets = SemanticTrackletWrapper(env, ColorDetector(env.unwrapped.palette))
-    # Faster and robust to occluders: each agent colour is one object.
-    detector = ColorDetector(env.unwrapped.palette, single=env.possible_agents)
+    # The default detector also knows that each agent colour is one object (faster, and
+    # robust to occluders): ColorDetector(palette, single=env.possible_agents).
+    tracklets = SemanticTrackletWrapper(nav.parallel_env(N=6))
     segmentation = SegmentationWrapper(nav.parallel_env(N=6), one_hot=True)
 
 For an env without one colour per agent (mpe2, say), give a palette per role and

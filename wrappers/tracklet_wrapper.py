@@ -10,6 +10,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from wrappers.base import ObservationWrapperBase
+from wrappers.color_detector import ColorDetector
 from wrappers.detections import Detections
 from wrappers.ego import EgoFn, EgoResolver
 from wrappers.graph import TrackletGraphs
@@ -36,7 +37,9 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
 
     Args:
         env: a PettingZoo ParallelEnv whose shared image the wrapper can get.
-        detector: any callable ``image -> wrappers.Detections``, e.g. ``ColorDetector``.
+        detector: any callable ``image -> wrappers.Detections``, e.g. ``ColorDetector``;
+            default ``ColorDetector(env.unwrapped.palette, single=...)`` with the palette roles
+            named like an agent as single objects (the fast path; the env must have a palette).
         ego: which track is each agent: ``None`` (the role named like the agent), a mapping
             ``agent -> role`` (the first track of that role), or a callable
             ``(agent, tracks) -> track index`` such as ``wrappers.ego_by_order``.
@@ -58,7 +61,7 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
     def __init__(
         self,
         env: ParallelEnv,
-        detector: Callable[[np.ndarray], Detections],
+        detector: Callable[[np.ndarray], Detections] | None = None,
         *,
         ego: Mapping[str, str] | EgoFn | None = None,
         k: int = 6,
@@ -72,6 +75,15 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
     ) -> None:
         super().__init__(env)
         who = type(self).__name__
+        if detector is None:
+            palette = getattr(env.unwrapped, "palette", None)
+            if palette is None:
+                raise ValueError(
+                    f"{who}: {type(env.unwrapped).__name__} has no .palette for the default "
+                    f"detector; pass a detector, e.g. ColorDetector({{role: (r, g, b)}})"
+                )
+            own = [a for a in self.possible_agents if a in palette]
+            detector = ColorDetector(palette, single=own)
         if not callable(detector):
             raise TypeError(
                 f"{who}: detector must be a callable image -> wrappers.Detections, got "

@@ -283,3 +283,14 @@ def test_a_first_frame_without_objects_gives_masked_padding() -> None:
     assert not obs["agent_0"]["mask"].any()
     assert env.observation_spaces["agent_0"] is env.observation_space("agent_0")
     assert env.action_spaces["agent_0"] is env.action_space("agent_0")
+
+
+def test_default_detector_comes_from_the_palette_with_agents_as_single_objects() -> None:
+    env = SemanticTrackletWrapper(make_task("cooperative_navigation_v0", N=3))
+    assert isinstance(env.detector, ColorDetector)
+    assert env.detector.single == {"agent_0", "agent_1", "agent_2"}
+    assert env.roles == tuple(env.unwrapped.palette)
+    obs, _ = env.reset(seed=0)
+    assert all(obs[a]["nodes"][0, 0] == 1 for a in env.possible_agents)
+    with pytest.raises(ValueError, match=r"VectorEnv has no \.palette for the default detector"):
+        SemanticTrackletWrapper(VectorEnv())
