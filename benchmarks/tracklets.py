@@ -152,20 +152,20 @@ def main() -> None:
             inner = module.parallel_env(N=6)
             return SemanticTrackletWrapper(inner, ColorDetector(inner.unwrapped.palette))
 
-        def wrapped_single(module: object = module) -> object:
-            inner = module.parallel_env(N=6)
-            detector = ColorDetector(inner.unwrapped.palette, single=inner.possible_agents)
-            return SemanticTrackletWrapper(inner, detector)
+        def wrapped_default(module: object = module) -> object:
+            # The default detector: agent colours as single objects.
+            return SemanticTrackletWrapper(module.parallel_env(N=6))
 
         BEST.clear()
         figures = [
             steps_per_second(make, args.steps, args.repeats)
-            for make in (raw, wrapped, wrapped_single)
+            for make in (raw, wrapped, wrapped_default)
         ]
         best = [1e6 / b for b in BEST]
         print(
-            f"  {name:26s} N=6 steps/s: raw {figures[0]:7.0f}  wrapped {figures[1]:7.0f}"
-            f"  wrapped(single=agents) {figures[2]:7.0f}"
+            f"  {name:26s} N=6 steps/s: raw {figures[0]:7.0f}"
+            f"  wrapped(ColorDetector(palette)) {figures[1]:7.0f}"
+            f"  wrapped(default detector) {figures[2]:7.0f}"
             f"  (best repeats: {best[0]:.0f} / {best[1]:.0f} / {best[2]:.0f})"
         )
 
