@@ -63,6 +63,7 @@ class TrackletGraphs:
         self._affine_scaled = self._affine
         self._rows: np.ndarray | None = None
         self._rows_cache = np.arange(0)
+        self._ones_cache = np.ones((0, 0), dtype=np.float32)
 
     def feature_names(self) -> tuple[str, ...]:
         """Name of each entry of a node's feature vector (``t-0`` is the latest frame)."""
@@ -76,22 +77,19 @@ class TrackletGraphs:
         high = np.ones(self.frame_size, dtype=np.float32)
         return np.tile(low, self.history), np.tile(high, self.history)
 
-    def _frame(self, state: TrackState, height: int, width: int) -> np.ndarray:
-        """One frame's viewer-independent rows ``(T + 1, F)``; the last row is padding.
+    def _fill(self, rows: np.ndarray, state: TrackState, height: int, width: int) -> None:
+        """Write one frame's viewer-independent rows into ``rows`` ``(T + 1, F)``.
 
-        Columns 0 and 1 hold "born" and "born with a team role"; ``build`` turns them into the
-        viewer's "self" and "teammate" columns.
+        The last row is padding (left as it is: zeros). Columns 0 and 1 hold "born" and "born
+        with a team role"; ``build`` turns them into the viewer's "self" and "teammate" columns.
         """
-        t = len(state)
-        rows = np.zeros((t + 1, self.frame_size), dtype=np.float32)
-        body = rows[:t]
+        body = rows[: len(state)]
         body[:, : self._geo] = self._template[state.role]
         body[:, self._geo : self._geo + 6] = state.xy @ self._affine_for(height, width)
         body[:, self._geo : self._geo + 6] += self._offset
         body[:, -1] = state.seen
         if not state.born.all():
             body[~state.born] = 0.0
-        return rows
 
     def _affine_for(self, height: int, width: int) -> np.ndarray:
         """``(2, 6)``: pixel (x, y) -> (x, y, d_left, d_right, d_top, d_bottom), scaled."""
@@ -103,14 +101,15 @@ class TrackletGraphs:
 
     def reset(self, state: TrackState, height: int, width: int) -> None:
         """Start a new episode's history, filled with copies of its first frame."""
-        rows = self._frame(state, height, width)
-        self._rows = np.repeat(rows[:, None, :], self.history, axis=1)
+        self._rows = np.zeros((len(state) + 1, self.history, self.frame_size), dtype=np.float32)
+        self._fill(self._rows[:, 0], state, height, width)
+        self._rows[:, 1:] = self._rows[:, :1]
 
     def push(self, state: TrackState, height: int, width: int) -> None:
         """Append a frame (the tracks must be the ones of this episode)."""
         assert self._rows is not None, "reset() first"
         self._rows[:, 1:] = self._rows[:, :-1]
-        self._rows[:, 0] = self._frame(state, height, width)
+        self._fill(self._rows[:, 0], state, height, width)
 
     def build(
         self, state: TrackState, ego: np.ndarray, height: int, width: int
@@ -132,6 +131,7 @@ class TrackletGraphs:
         t, a, k1 = len(state), ego.shape[0], self.k + 1
         known = ego >= 0
         everyone = bool(known.all())
+        all_born = bool(state.born.all())
         if everyone:
             origin = state.xy[ego]
         else:
@@ -140,7 +140,7 @@ class TrackletGraphs:
             origin[known] = state.xy[ego[known]]
         diff = state.xy[None, :, :] - origin[:, None, :]
         dist = np.einsum("atk,atk->at", diff, diff)
-        if not state.born.all():
+        if not all_born:
             dist[:, ~state.born] = np.inf
         # Own track first; an agent whose track is unknown gets a padding row in its place.
         if everyone:
@@ -148,18 +148,21 @@ class TrackletGraphs:
         else:
             dist[np.flatnonzero(known), ego[known]] = -1.0
         order = np.argsort(dist, axis=1, kind="stable")[:, :k1]
-        if order.shape[1] == k1:
-            index = order
-        else:
-            index = np.full((a, k1), t, dtype=np.int64)
-            index[:, : order.shape[1]] = order
-        if not state.born.all():
+        if everyone and all_born and order.shape[1] == k1:
+            # The common case: no padding, and each agent's own track is its first node.
+            nodes = self._rows[order]  # (A, K + 1, history, F)
+            nodes[:, 0, :, 1] = 0.0
+            nodes[:, 1:, :, 0] = 0.0
+            return nodes.reshape(a, k1, self.node_size), self._ones(a, k1), order
+        index = np.full((a, k1), t, dtype=np.int64)
+        index[:, : order.shape[1]] = order
+        if not all_born:
             index[:, : order.shape[1]][np.isinf(dist[self._agent_rows(a)[:, None], order])] = t
         if not everyone:
             index[~known, 1:] = index[~known, :-1]
             index[~known, 0] = t
         valid = index < t
-        nodes = self._rows[index]  # (A, K + 1, history, F)
+        nodes = self._rows[index]
         own = (index == ego[:, None])[:, :, None]
         nodes[..., 0] *= own
         nodes[..., 1] *= ~own
@@ -168,6 +171,12 @@ class TrackletGraphs:
             valid.astype(np.float32),
             np.where(valid, index, -1),
         )
+
+    def _ones(self, a: int, k1: int) -> np.ndarray:
+        """A fresh all-ones mask (copied from a cached one: cheaper than allocating)."""
+        if self._ones_cache.shape != (a, k1):
+            self._ones_cache = np.ones((a, k1), dtype=np.float32)
+        return self._ones_cache.copy()
 
     def _agent_rows(self, a: int) -> np.ndarray:
         if self._rows_cache.shape[0] != a:
