@@ -179,3 +179,14 @@ def test_blob_areas_and_typical_areas() -> None:
     typical = typical_areas(detector, frames)
     assert set(typical) == {"landmark"}  # single roles and unseen roles are left out
     assert 15 <= typical["landmark"] <= 25
+
+
+def test_palettes_beyond_eight_roles_use_wide_role_bits() -> None:
+    palette = {f"r{i}": (20 * i, 255 - 20 * i, (37 * i) % 200) for i in range(12)}
+    centres = np.array([[10.0 + 20 * (i % 4), 12.0 + 25 * (i // 4)] for i in range(12)])
+    image = draw_scene(centres, [3.0] * 12, list(palette.values()))
+    d = ColorDetector(palette)(image)
+    assert sorted(d.labels) == sorted(palette)
+    assert nearest_error(d, centres).max() < 0.3
+    with pytest.raises(ValueError, match="at most 63"):
+        ColorDetector({f"r{i}": (i, i // 256, 0) for i in range(64)})
