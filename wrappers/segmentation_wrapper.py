@@ -28,9 +28,10 @@ class SegmentationWrapper(ObservationWrapperBase):
     default ``env.unwrapped.render_labels`` where it exists, as in vmpe), else from colour
     thresholds of the palette on the shared image. Every agent gets the same array.
 
-    Observation space of every agent (channel-first, uint8):
+    Observation space of every agent (channel-first):
 
-    - ``one_hot=False``: ``Box(0, C - 1, (1, H, W))``, the class ids;
+    - ``one_hot=False``: ``Box(0, C - 1, (1, H, W))``, the class ids (uint16 beyond 256
+      classes);
     - ``one_hot=True``: ``Box(0, on_value, (C, H, W))``, one channel per class. With
       ``on_value=255`` Stable-Baselines3 treats it as an image (and scales it to [0, 1]).
 
@@ -94,16 +95,18 @@ class SegmentationWrapper(ObservationWrapperBase):
             check_image_source(who, env, image_source)
             self._detector = ColorDetector(colours, tolerance=tolerance, background=None)
         self.height, self.width = self._image_shape(who, image_shape)
+        # Class ids fit uint8 up to 256 classes, uint16 beyond (as vmpe's label maps do).
+        self.dtype = np.dtype(np.uint8 if len(self.classes) <= 256 else np.uint16)
         self._lut_names: tuple[str, ...] | None = None
-        self._lut = np.zeros(256, dtype=np.uint8)
-        self._ids = np.arange(len(self.classes), dtype=np.uint8)[:, None, None]
+        self._lut = np.zeros(0, dtype=self.dtype)
+        self._ids = np.arange(len(self.classes), dtype=self.dtype)[:, None, None]
         self.metadata["name"] = f"{self.metadata.get('name', type(env).__name__)}_segmentation"
         n = len(self.classes)
         for agent in self.possible_agents:
             if self.one_hot:
                 space = spaces.Box(0, self.on_value, (n, self.height, self.width), np.uint8)
             else:
-                space = spaces.Box(0, n - 1, (1, self.height, self.width), np.uint8)
+                space = spaces.Box(0, n - 1, (1, self.height, self.width), self.dtype)
             self._observation_spaces[agent] = space
 
     def _image_shape(self, who: str, image_shape: tuple[int, int] | None) -> tuple[int, int]:
@@ -132,7 +135,10 @@ class SegmentationWrapper(ObservationWrapperBase):
             labels = self._detector.classify(grab_image(who, self.env, self.image_source, obs))
         else:
             raw, names = self.label_fn()
-            labels = self._lut[raw] if self._remap(who, tuple(names)) else raw
+            if self._remap(who, tuple(names)):
+                labels = self._lut[raw]
+            else:
+                labels = raw.astype(self.dtype, copy=False)
         if labels.shape != (self.height, self.width):
             raise ValueError(
                 f"{who}: labels have shape {labels.shape}, but the observation space says "
@@ -145,13 +151,12 @@ class SegmentationWrapper(ObservationWrapperBase):
         if names != self._lut_names:
             index = {c: i for i, c in enumerate(self.classes)}
             unknown = [n for n in names if n not in index]
-            if unknown or not names or names[0] != BACKGROUND or len(names) > 256:
+            if unknown or not names or names[0] != BACKGROUND:
                 raise ValueError(
                     f"{who}: label_fn class names {names!r} must start with {BACKGROUND!r} and "
                     f"use only {self.classes!r}; unknown: {unknown!r}"
                 )
-            self._lut[:] = 0
-            self._lut[: len(names)] = [index[n] for n in names]
+            self._lut = np.array([index[n] for n in names], dtype=self.dtype)
             self._lut_names = names
             self._identity = names == self.classes[: len(names)]
         return not self._identity

@@ -90,3 +90,14 @@ def test_bad_arguments_are_named() -> None:
     )
     with pytest.raises(ValueError, match="labels have shape \\(8, 8\\)"):
         wrong.reset(seed=0)
+
+
+def test_more_than_256_classes_use_uint16_ids() -> None:
+    palette = {f"role_{i}": (i % 250, (i // 250) * 10, 7) for i in range(299)}
+    names = ("background", *palette)
+    labels = (np.arange(84 * 84) % 300).reshape(84, 84).astype(np.uint16)
+    env = SegmentationWrapper(DiscEnv(), palette, label_fn=lambda: (labels, names))
+    obs, _ = env.reset(seed=0)
+    assert env.observation_space("agent_0").dtype == np.uint16
+    assert obs["agent_0"].dtype == np.uint16 and np.array_equal(obs["agent_0"][0], labels)
+    assert env.observation_space("agent_0").contains(obs["agent_0"])
