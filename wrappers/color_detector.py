@@ -101,8 +101,14 @@ class ColorDetector:
         self.min_area = int(min_area)
         self.connectivity = int(connectivity)
         self.single: frozenset[str] = frozenset(single)
-        self._multi_class = np.array([False] + [r not in self.single for r in self.roles])
         self._has_single = bool(self.single)
+        multi = np.array([False] + [r not in self.single for r in self.roles])
+        ids = np.arange(len(self.roles) + 1)
+        # Class id for the connected-components pass, 0 for single-object roles; the base added
+        # to a pixel's component label: its class id (single roles) or after them (the others).
+        self._cc_class = np.where(multi, ids, 0).astype(np.uint8)
+        self._label_base = np.where(multi, len(self.roles) + 1, ids)
+        self._n_multi = int(multi.sum())
         self.split_area: dict[str, float] = {r: float(v) for r, v in split.items()}
         # Area of one object of each role (class id), and the area above which a blob is split.
         self._unit_area = np.zeros(len(self.roles) + 1)
@@ -217,15 +223,13 @@ class ColorDetector:
         if cls.size == 0:
             return None
         if self._has_single:
-            # A single-object role's pixels all share one label: its class id.
-            multi = self._multi_class[cls]
+            # Single-object roles skip the connected components (class 0 there) and keep their
+            # class id as label; the other roles' components are numbered after them.
+            in_cc = np.take(self._cc_class, cls)
             n = len(self.roles) + 1
-            if multi.any():
-                m_comp, m = self._components(
-                    idx[multi], x[multi], y[multi], cls[multi], image.shape[:2]
-                )
-                comp = cls.astype(np.int64)
-                comp[multi] = m_comp + n
+            if in_cc.any():
+                cc, m = self._components(idx, x, y, in_cc, image.shape[:2])
+                comp = cc + np.take(self._label_base, cls)
                 n += m
             else:
                 comp = cls
@@ -272,7 +276,10 @@ class ColorDetector:
         cls: np.ndarray,
         shape: tuple[int, int],
     ) -> tuple[np.ndarray, int]:
-        """Connected component of each role pixel, per role; returns labels and their count."""
+        """Connected component of each role pixel, per role; returns labels and their count.
+
+        Pixels of class 0 are left out (label 0).
+        """
         labels = np.zeros(shape[0] * shape[1], dtype=np.uint8)
         labels[idx] = cls
         labels = labels.reshape(shape)
@@ -280,7 +287,7 @@ class ColorDetector:
         # second, per-role pass.
         n, components = cv2.connectedComponents(labels, connectivity=self.connectivity)
         comp = np.take(components.reshape(-1), idx)
-        if not (cls != cls[0]).any():
+        if self._n_multi < 2:
             return comp, n
         stride = len(self.roles) + 1
         per_comp = np.bincount(comp * stride + cls, minlength=n * stride).reshape(n, stride)
