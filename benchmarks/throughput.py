@@ -24,6 +24,10 @@ import cv2
 import numpy as np
 
 import vmpe
+from wrappers import SemanticTrackletWrapper
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import tracklets  # the tracklet pipeline benchmark beside this file
 
 IMAGE_SIZE = 84
 VECTOR_SIZES = (1, 16, 64, 256)
@@ -109,6 +113,20 @@ def vmpe_single_rates(budget: Budget) -> dict[str, float]:
     return rates
 
 
+def tracklet_rates(budget: Budget) -> tuple[dict[str, float], dict[str, float]]:
+    """Per-frame cost (us) of detect + track + graph on navigation N=6 (the wrapper's default
+    detector), and steps/s of each task at N=6 wrapped in ``SemanticTrackletWrapper``."""
+    env, frames = tracklets.record(20 if budget.repeats == 1 else 250)
+    costs = tracklets.pipeline(env, frames, single=True, repeats=max(budget.repeats, 1))
+    wrapped = {}
+    for label, module in TASKS.items():
+        inner = getattr(vmpe, module).parallel_env(N=6, image_size=IMAGE_SIZE)
+        wrapped[f"{label} N=6"] = median_rate(
+            parallel_loop(SemanticTrackletWrapper(inner)), 250, budget
+        )
+    return costs, wrapped
+
+
 def vmpe_vector_rates(budget: Budget) -> dict[int, float]:
     """Vector env env-steps/s with pixels (navigation N=3); one frame per env-step."""
     rates = {}
@@ -174,6 +192,7 @@ def main() -> None:
     peer = mpe2_rates(budget)
     single = vmpe_single_rates(budget)
     vector = vmpe_vector_rates(budget)
+    pipeline_us, wrapped = tracklet_rates(budget)
     memory = measure_memory()
     spread = peer["simple_spread_v3 N=3"]
 
@@ -191,6 +210,13 @@ def main() -> None:
         print(f"| vmpe single env {name}, pixels | {rate:,.0f} |")
     for num_envs, rate in vector.items():
         print(f"| vmpe vector env navigation N=3, num_envs={num_envs}, pixels | {rate:,.0f} |")
+    print(
+        f"| tracklet pipeline, navigation N=6: detect + track + graph of all 6 agents "
+        f"(us per frame) | {pipeline_us['total']:,.0f} (detect {pipeline_us['detect']:.0f}, "
+        f"track {pipeline_us['track']:.0f}, graph {pipeline_us['graph']:.0f}) |"
+    )
+    for name, rate in wrapped.items():
+        print(f"| vmpe single env {name} in SemanticTrackletWrapper | {rate:,.0f} |")
     nav3 = single["navigation N=3"]
     tag = peer["simple_tag_v3 (3 vs 1)"]
     print("\n| ratio | value | target |\n|---|---:|---:|")
@@ -214,6 +240,14 @@ def main() -> None:
     print(
         f"| vector env (64) frames/s / mpe2 rendered frames/s | "
         f"{vector[64] / spread['pixels']:,.0f}x | >= 100x |"
+    )
+    print(
+        f"| tracklet pipeline per frame (navigation N=6), us | "
+        f"{pipeline_us['total']:,.0f} | < 150 |"
+    )
+    print(
+        f"| wrapped single env (navigation N=6), steps/s | "
+        f"{wrapped['navigation N=6']:,.0f} | >= 4,000 |"
     )
     print(f"| peak resident memory, vector env num_envs=256 (MiB) | {memory:,.0f} | < 1024 |")
 

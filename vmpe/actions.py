@@ -31,6 +31,8 @@ def check_each_shape(
 ) -> None:
     """Every agent's action has ``item_shape`` (``()`` discrete, ``(5,)`` continuous)."""
     for agent, value in zip(agents, values, strict=True):
+        if item_shape == () and isinstance(value, (int, np.integer)):
+            continue  # the common case, without numpy's shape inspection
         try:
             shape = np.shape(value)
         except ValueError:  # a ragged nested sequence
