@@ -284,7 +284,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tier", choices=tuple(TIERS), default="cpu")
     p.add_argument("--out", default=None, help="output directory (default runs/reproduce_TIER)")
     p.add_argument("--jobs", type=int, default=2, help="runs in parallel (processes)")
+    p.add_argument(
+        "--tasks",
+        nargs="+",
+        choices=("navigation", "prey_predator", "push"),
+        default=None,
+        help="run only these tasks' cells of the tier (default: all of them)",
+    )
     return p
+
+
+def only_tasks(tier: Tier, tasks: list[str] | None) -> Tier:
+    """The tier restricted to ``tasks`` (all of it when ``None``); its name says so."""
+    if not tasks:
+        return tier
+    return dataclasses.replace(
+        tier,
+        name=f"{tier.name} ({', '.join(tasks)} only)",
+        cells=tuple(c for c in tier.cells if c[0] in tasks),
+        dropout_cells=tuple(c for c in tier.dropout_cells if c[0] in tasks),
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -294,7 +313,7 @@ def main(argv: list[str] | None = None) -> int:
         print("baselines.reproduce: error: --jobs must be >= 1", file=sys.stderr)
         return 2
     out = Path(ns.out or f"runs/reproduce_{ns.tier}")
-    reproduce(TIERS[ns.tier], out, ns.jobs)
+    reproduce(only_tasks(TIERS[ns.tier], ns.tasks), out, ns.jobs)
     return 0
 
 
