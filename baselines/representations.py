@@ -25,8 +25,7 @@ import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
-from wrappers import ColorDetector, Detections, Tracker, TrackletGraphs
-from wrappers.ego import EgoResolver
+from wrappers import ColorDetector, EgoResolver, Tracker, TrackletGraphs, TrackletStream
 
 REPRESENTATIONS = ("pixels", "segmentation", "tracklets")
 
@@ -195,11 +194,21 @@ class TrackletVecEnv(_ArenaVecEnv):
             raise ValueError(f"{who}: drop_rate must be a float in [0, 1), got {drop_rate!r}")
         agents = list(venv.possible_agents)
         self.detector = ColorDetector(venv.palette, background=venv.core.background, single=agents)
-        roles = self.detector.roles
-        self.graphs = [TrackletGraphs(roles, agents, k, history) for _ in range(venv.num_arenas)]
-        self.trackers = [Tracker() for _ in range(venv.num_arenas)]
-        self.ego = EgoResolver(who, None, agents, roles)
-        low, high = self.graphs[0].low_high()
+        detector, roles = self.detector, self.detector.roles
+        ego = EgoResolver(who, None, agents, roles)
+        self.streams = [
+            TrackletStream(
+                who,
+                detector,
+                roles,
+                TrackletGraphs(roles, agents, k, history),
+                ego,
+                Tracker(),
+                drop_rate,
+            )
+            for _ in range(venv.num_arenas)
+        ]
+        low, high = self.streams[0].graphs.low_high()
         rows = int(k) + 1
         space = spaces.Dict(
             {
@@ -211,16 +220,29 @@ class TrackletVecEnv(_ArenaVecEnv):
         )
         super().__init__(venv, space)
         self.k, self.history, self.drop_rate = int(k), int(history), float(drop_rate)
-        self._rngs = [np.random.default_rng() for _ in range(venv.num_arenas)]
-        self.tracks: list[Any] = [None] * venv.num_arenas
-        self.trails: list[list[np.ndarray]] = [[] for _ in range(venv.num_arenas)]
-        self.ego_tracks = np.full((venv.num_arenas, self.num_agents), -1, dtype=np.int64)
-        self.neighbours = np.full((venv.num_arenas, self.num_agents, rows), -1, dtype=np.int64)
+
+    # Arena b's last frame (for wrappers.draw_tracks): see wrappers.TrackletStream.
+    @property
+    def tracks(self) -> list[Any]:
+        return [s.tracks for s in self.streams]
+
+    @property
+    def trails(self) -> list[list[np.ndarray]]:
+        return [s.trail for s in self.streams]
+
+    @property
+    def ego_tracks(self) -> np.ndarray:
+        return np.stack([s.ego_tracks for s in self.streams])
+
+    @property
+    def neighbours(self) -> np.ndarray:
+        return np.stack([s.neighbours for s in self.streams])
 
     def seed(self, seed: int | None = None) -> Any:
         """Seed the env (arena ``b`` with ``seed + b``) and arena ``b``'s dropping likewise."""
         if seed is not None:
-            self._rngs = [np.random.default_rng(seed + b) for b in range(self.num_arenas)]
+            for b, stream in enumerate(self.streams):
+                stream.seed(seed + b)
         return self.venv.seed(seed)
 
     def _observe(self, images: np.ndarray, arenas: np.ndarray | None, first: np.ndarray) -> Any:
@@ -229,21 +251,6 @@ class TrackletVecEnv(_ArenaVecEnv):
         size = self.observation_space["nodes"].shape[1]
         nodes = np.empty((a, n, rows, size), np.float32)
         mask = np.empty((a, n, rows), np.float32)
-        height, width = images.shape[1:3]
         for j, b in enumerate(ids.tolist()):
-            detections: Detections = self.detector(images[j])
-            if self.drop_rate > 0.0 and not first[j] and len(detections):
-                keep = self._rngs[b].random(len(detections)) >= self.drop_rate
-                detections = detections.select(keep)
-            if first[j]:
-                self.trackers[b].reset()
-            state = self.trackers[b].update(detections)
-            if first[j]:
-                self.graphs[b].reset(state, height, width)
-            else:
-                self.graphs[b].push(state, height, width)
-            ego = self.ego.resolve(state)
-            nodes[j], mask[j], self.neighbours[b] = self.graphs[b].build(state, ego, height, width)
-            self.tracks[b], self.ego_tracks[b] = state, ego
-            self.trails[b] = [state.xy, *([] if first[j] else self.trails[b][: self.history - 1])]
+            nodes[j], mask[j] = self.streams[b].observe(images[j], bool(first[j]))
         return {"nodes": nodes.reshape(a * n, rows, size), "mask": mask.reshape(a * n, rows)}

@@ -24,10 +24,11 @@ For an env without one colour per agent (mpe2, say), give a palette per role and
 from wrappers.color_detector import ColorDetector, typical_areas
 from wrappers.detections import Detections
 from wrappers.drawing import draw_tracks, draw_wrapper, record_episode, save_gif, save_png
-from wrappers.ego import EgoByOrder, ego_by_order
+from wrappers.ego import EgoByOrder, EgoResolver, ego_by_order
 from wrappers.graph import TrackletGraphs
 from wrappers.mot import MotCounter
 from wrappers.segmentation_wrapper import SegmentationWrapper
+from wrappers.stream import TrackletStream
 from wrappers.tracker import (
     DEFAULT_ROLE_COST,
     Tracker,
@@ -43,12 +44,14 @@ __all__ = [
     "ColorDetector",
     "Detections",
     "EgoByOrder",
+    "EgoResolver",
     "MotCounter",
     "SegmentationWrapper",
     "SemanticTrackletWrapper",
     "TrackState",
     "Tracker",
     "TrackletGraphs",
+    "TrackletStream",
     "draw_tracks",
     "draw_wrapper",
     "ego_by_order",

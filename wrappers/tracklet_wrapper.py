@@ -15,6 +15,7 @@ from wrappers.detections import Detections
 from wrappers.ego import EgoFn, EgoResolver
 from wrappers.graph import TrackletGraphs
 from wrappers.image_source import ImageSource, check_image_source, grab_image
+from wrappers.stream import TrackletStream
 from wrappers.tracker import Tracker, TrackState
 
 OBS_FORMATS = ("dict", "box")
@@ -148,13 +149,34 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
                     dtype=np.float32,
                 )
             self._observation_spaces[agent] = space
-        self._rng = np.random.default_rng()
-        self.last_image: np.ndarray | None = None
-        self.last_detections: Detections | None = None
-        self.tracks: TrackState | None = None
-        self.trail: list[np.ndarray] = []
-        self.ego_tracks: np.ndarray = np.full(len(self.possible_agents), -1, dtype=np.int64)
-        self.neighbours: np.ndarray = np.full((len(self.possible_agents), rows), -1, dtype=np.int64)
+        self.stream = TrackletStream(
+            who, detector, self.roles, self.graphs, self._ego, self.tracker, self.drop_rate
+        )
+
+    # What the last frame showed (for wrappers.draw_wrapper): see TrackletStream.
+    @property
+    def last_image(self) -> np.ndarray | None:
+        return self.stream.last_image
+
+    @property
+    def last_detections(self) -> Detections | None:
+        return self.stream.last_detections
+
+    @property
+    def tracks(self) -> TrackState | None:
+        return self.stream.tracks
+
+    @property
+    def trail(self) -> list[np.ndarray]:
+        return self.stream.trail
+
+    @property
+    def ego_tracks(self) -> np.ndarray:
+        return self.stream.ego_tracks
+
+    @property
+    def neighbours(self) -> np.ndarray:
+        return self.stream.neighbours
 
     @property
     def categories(self) -> tuple[str, ...]:
@@ -171,9 +193,8 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
         """Reset the env and the tracker; ``seed`` also seeds the detection dropping."""
         obs, infos = self.env.reset(seed=seed, options=options)
         if seed is not None:
-            self._rng = np.random.default_rng(seed)
-        self.tracker.reset()
-        self.trail = []
+            self.stream.seed(seed)
+        self.stream.restart()
         if not obs and self.image_source == "observation":
             return {}, infos
         return self._process(obs, first=True), infos
@@ -186,32 +207,8 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
         return self._process(obs, first=False), rewards, terminations, truncations, infos
 
     def _process(self, obs: Mapping[str, Any], first: bool) -> dict[str, Any]:
-        who = type(self).__name__
-        image = grab_image(who, self.env, self.image_source, obs)
-        detections = self.detector(image)
-        if not isinstance(detections, Detections):
-            raise TypeError(
-                f"{who}: the detector returned {type(detections).__name__}; allowed: a "
-                f"wrappers.Detections"
-            )
-        if detections.role_names != self.roles:
-            raise ValueError(
-                f"{who}: the detector returned roles {detections.role_names!r}; expected "
-                f"{self.roles!r}"
-            )
-        if self.drop_rate > 0.0 and not first and len(detections):
-            detections = detections.select(self._rng.random(len(detections)) >= self.drop_rate)
-        state = self.tracker.update(detections)
-        height, width = image.shape[:2]
-        if first:
-            self.graphs.reset(state, height, width)
-        else:
-            self.graphs.push(state, height, width)
-        self.trail = [state.xy, *self.trail[: self.history - 1]]
-        ego = self._ego.resolve(state)
-        nodes, mask, index = self.graphs.build(state, ego, height, width)
-        self.last_image, self.last_detections, self.tracks = image, detections, state
-        self.ego_tracks, self.neighbours = ego, index
+        image = grab_image(type(self).__name__, self.env, self.image_source, obs)
+        nodes, mask = self.stream.observe(image, first)
         out: dict[str, Any] = {}
         rows = self._agent_row
         if self.obs_format == "dict":
