@@ -89,6 +89,9 @@ class ProtocolCallback(BaseCallback):
     ) -> None:
         super().__init__()
         self.args, self.eval_env, self.run_dir = args, eval_env, run_dir
+        # Read once at the start: the code that trains is the code of this commit, even if the
+        # work tree moves on while the run goes.
+        self.versions = versions()
         self.normalizer = normalizer
         self.eval_every = args.eval_every()
         self.checkpoint_every = max(1, math.ceil(args.evaluations / max(1, args.checkpoints)))
@@ -179,7 +182,7 @@ def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: 
         "agent_steps_per_s": round(steps / train_time, 1),
         "evaluations": cb.evaluations,
         "config": to_dict(args),
-        "versions": versions(),
+        "versions": cb.versions,
         "command": command_line(),
     }
     write_json(run_dir / "results.json", results)
