@@ -163,8 +163,13 @@ def run_one(config: dict[str, Any]) -> dict[str, Any]:
     return run(args, resume=resume)
 
 
-def reproduce(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> dict[str, Any]:
-    """Run (or reuse) every run of ``tier``, then write the tables, the figure and a summary."""
+def reproduce(
+    tier: Tier, out: Path, jobs: int, log: Any = sys.stdout, report_only: bool = False
+) -> dict[str, Any]:
+    """Run (or reuse) every run of ``tier``, then write the tables, the figure and a summary.
+
+    ``report_only``: train nothing; report the runs that have already finished.
+    """
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     runs = plan(tier, out)
@@ -176,6 +181,9 @@ def reproduce(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> dict[s
             results.append(done)
         else:
             todo.append(args)
+    if report_only:
+        print(f"{tier.name} tier: reporting {len(results)} finished of {len(runs)} runs", file=log)
+        todo = []
     print(f"{tier.name} tier: {len(runs)} runs, {len(todo)} to train, {jobs} at a time", file=log)
     if jobs <= 1:
         for i, args in enumerate(todo, 1):
@@ -291,6 +299,11 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="run only these tasks' cells of the tier (default: all of them)",
     )
+    p.add_argument(
+        "--report-only",
+        action="store_true",
+        help="train nothing: write the report of the runs already finished in --out",
+    )
     return p
 
 
@@ -313,7 +326,7 @@ def main(argv: list[str] | None = None) -> int:
         print("baselines.reproduce: error: --jobs must be >= 1", file=sys.stderr)
         return 2
     out = Path(ns.out or f"runs/reproduce_{ns.tier}")
-    reproduce(only_tasks(TIERS[ns.tier], ns.tasks), out, ns.jobs)
+    reproduce(only_tasks(TIERS[ns.tier], ns.tasks), out, ns.jobs, report_only=ns.report_only)
     return 0
 
 
