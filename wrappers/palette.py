@@ -56,3 +56,14 @@ def check_separated(who: str, colours: Mapping[str, RGB], tolerance: int) -> Non
             f"{colours[names[j]]} are {gap[i, j]} apart per channel, which tolerance={tolerance} "
             f"makes ambiguous; allowed: colours more than 2 * tolerance apart (lower tolerance)"
         )
+
+
+def env_palette(who: str, env: object, hint: str) -> Mapping[str, object]:
+    """The palette an env offers as ``env.unwrapped.palette``; a ``ValueError`` ending in
+    ``hint`` (what to pass instead) when it has none."""
+    palette = getattr(getattr(env, "unwrapped", env), "palette", None)
+    if palette is None:
+        raise ValueError(
+            f"{who}: {type(getattr(env, 'unwrapped', env)).__name__} has no .palette{hint}"
+        )
+    return palette

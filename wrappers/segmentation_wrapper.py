@@ -12,7 +12,7 @@ from pettingzoo import ParallelEnv
 from wrappers.base import ObservationWrapperBase
 from wrappers.color_detector import ColorDetector
 from wrappers.image_source import ImageSource, check_image_source, grab_image, is_image_space
-from wrappers.palette import check_palette
+from wrappers.palette import check_palette, env_palette
 
 LabelFn = Callable[[], tuple[np.ndarray, Sequence[str]]]
 """``() -> (labels (H, W) uint8, class names)`` with ``names[0] == "background"``."""
@@ -64,12 +64,7 @@ class SegmentationWrapper(ObservationWrapperBase):
         super().__init__(env)
         who = type(self).__name__
         if palette is None:
-            palette = getattr(env.unwrapped, "palette", None)
-            if palette is None:
-                raise ValueError(
-                    f"{who}: {type(env.unwrapped).__name__} has no .palette; pass palette="
-                    f"{{role: (r, g, b)}}"
-                )
+            palette = env_palette(who, env, "; pass palette={role: (r, g, b)}")
         colours = check_palette(who, palette)
         if BACKGROUND in colours:
             raise ValueError(f"{who}: {BACKGROUND!r} is reserved for class 0; rename that role")

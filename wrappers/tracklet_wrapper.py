@@ -15,6 +15,7 @@ from wrappers.detections import Detections
 from wrappers.ego import EgoFn, EgoResolver
 from wrappers.graph import TrackletGraphs
 from wrappers.image_source import ImageSource, check_image_source, grab_image
+from wrappers.palette import env_palette
 from wrappers.stream import TrackletStream
 from wrappers.tracker import Tracker, TrackState
 
@@ -77,12 +78,11 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
         super().__init__(env)
         who = type(self).__name__
         if detector is None:
-            palette = getattr(env.unwrapped, "palette", None)
-            if palette is None:
-                raise ValueError(
-                    f"{who}: {type(env.unwrapped).__name__} has no .palette for the default "
-                    f"detector; pass a detector, e.g. ColorDetector({{role: (r, g, b)}})"
-                )
+            palette = env_palette(
+                who,
+                env,
+                " for the default detector; pass a detector, e.g. ColorDetector({role: (r, g, b)})",
+            )
             own = [a for a in self.possible_agents if a in palette]
             detector = ColorDetector(palette, single=own)
         if not callable(detector):
