@@ -28,14 +28,22 @@ class PPOConfig:
 
     ``num_arenas`` arenas of N agents give ``num_arenas * N`` slots; a rollout is ``n_steps``
     steps of every slot (``n_steps`` a multiple of the 25-step episode).
+
+    How the values were chosen: on the ground-truth state vectors (``obs_type="state"``, a
+    representation that is not in the comparison), with an MLP, navigation and prey-predator
+    N = 3 at the cpu tier's 300k agent-steps. SB3's defaults (``learning_rate=3e-4``,
+    ``gamma=0.99``) did not learn navigation there at all (-490 at 300k, random is about -425);
+    ``learning_rate=1e-3`` with ``gamma=0.95`` (25-step episodes) reached about -375 on three
+    seeds and took prey-predator from -32 to +25. The four representations then use them
+    unchanged; nothing was tried on any of them.
     """
 
     num_arenas: int = 8
     n_steps: int = 100
     minibatches: int = 4
     n_epochs: int = 4
-    learning_rate: float = 3e-4
-    gamma: float = 0.99
+    learning_rate: float = 1e-3
+    gamma: float = 0.95
     gae_lambda: float = 0.95
     clip_range: float = 0.2
     ent_coef: float = 0.01

@@ -1,7 +1,7 @@
 """Semantic tracklets to per-agent K-nearest graphs: node features over the last frames.
 
 Each node is one tracked object; its feature is the concatenation, most recent frame first, of
-``history`` frames of ``[role one-hot, x, y, d_left, d_right, d_top, d_bottom, seen]``:
+``history`` frames of ``[role one-hot, x, y, d_left, d_right, d_top, d_bottom, seen, dx, dy]``:
 
 - the role one-hot has the categories ``("self", "teammate", *other_roles)``: "self" is the
   viewing agent's own track, "teammate" any other track whose role is a team role, and every
@@ -9,7 +9,13 @@ Each node is one tracked object; its feature is the concatenation, most recent f
 - ``x, y`` are the pixel coordinates scaled to ``[-1, 1]`` (pixel centres 0 and W - 1 map to -1
   and 1);
 - ``d_*`` are the distances to the four image edges, scaled to ``[0, 1]`` (global information);
-- ``seen`` is 1 when the track was matched to a detection in that frame.
+- ``seen`` is 1 when the track was matched to a detection in that frame;
+- ``dx, dy`` are the node's offset from the viewing agent's own node in that frame, in the same
+  units as ``x, y`` halved (so in ``[-1, 1]``); 0 for the agent's own node, and 0 where either
+  frame is missing (before a track's birth, or for an agent whose own track is unknown). The
+  paper's node has role, coordinates and global information; the offset adds nothing that two
+  nodes' ``x, y`` do not hold, but a graph layer that sums its neighbours cannot pair them up,
+  so it is given.
 
 Frames before a track's birth are all zeros. At the first frame the history holds copies of it.
 """
@@ -23,7 +29,7 @@ import numpy as np
 from wrappers.tracker import TrackState
 
 SELF, TEAMMATE = "self", "teammate"
-GEOMETRY = ("x", "y", "d_left", "d_right", "d_top", "d_bottom", "seen")
+GEOMETRY = ("x", "y", "d_left", "d_right", "d_top", "d_bottom", "seen", "dx", "dy")
 
 
 class TrackletGraphs:
@@ -73,7 +79,9 @@ class TrackletGraphs:
     def low_high(self) -> tuple[np.ndarray, np.ndarray]:
         """Bounds of a node's features, for the observation space."""
         low = np.zeros(self.frame_size, dtype=np.float32)
-        low[len(self.categories) : len(self.categories) + 2] = -1.0
+        c = len(self.categories)
+        low[c : c + 2] = -1.0
+        low[c + 7 : c + 9] = -1.0
         high = np.ones(self.frame_size, dtype=np.float32)
         return np.tile(low, self.history), np.tile(high, self.history)
 
@@ -81,13 +89,14 @@ class TrackletGraphs:
         """Write one frame's viewer-independent rows into ``rows`` ``(T + 1, F)``.
 
         The last row is padding (left as it is: zeros). Columns 0 and 1 hold "born" and "born
-        with a team role"; ``build`` turns them into the viewer's "self" and "teammate" columns.
+        with a team role"; ``build`` turns them into the viewer's "self" and "teammate" columns
+        and fills the viewer's offsets ``dx, dy`` (zeros here).
         """
         body = rows[: len(state)]
         body[:, : self._geo] = self._template[state.role]
         body[:, self._geo : self._geo + 6] = state.xy @ self._affine_for(height, width)
         body[:, self._geo : self._geo + 6] += self._offset
-        body[:, -1] = state.seen
+        body[:, self._geo + 6] = state.seen
         if not state.born.all():
             body[~state.born] = 0.0
 
@@ -153,6 +162,7 @@ class TrackletGraphs:
             nodes = self._rows[order]  # (A, K + 1, history, F)
             nodes[:, 0, :, 1] = 0.0
             nodes[:, 1:, :, 0] = 0.0
+            self._offsets(nodes)
             return nodes.reshape(a, k1, self.node_size), self._ones(a, k1), order
         index = np.full((a, k1), t, dtype=np.int64)
         index[:, : order.shape[1]] = order
@@ -166,11 +176,21 @@ class TrackletGraphs:
         own = (index == ego[:, None])[:, :, None]
         nodes[..., 0] *= own
         nodes[..., 1] *= ~own
+        self._offsets(nodes)
         return (
             nodes.reshape(a, k1, self.node_size),
             valid.astype(np.float32),
             np.where(valid, index, -1),
         )
+
+    def _offsets(self, nodes: np.ndarray) -> None:
+        """Fill ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)`` from node 0 (own or padding)."""
+        g = self._geo
+        xy = nodes[..., g : g + 2]
+        # d_left + d_right is 1 in a frame that exists and 0 in a zero (missing) frame.
+        present = nodes[..., g + 2] + nodes[..., g + 3]
+        both = (present * present[:, :1])[..., None]
+        nodes[..., g + 7 : g + 9] = (xy - xy[:, :1]) * (0.5 * both)
 
     def _ones(self, a: int, k1: int) -> np.ndarray:
         """A fresh all-ones mask (copied from a cached one: cheaper than allocating)."""

@@ -27,6 +27,7 @@ def frame(nodes: np.ndarray, graphs: TrackletGraphs, t: int = 0) -> dict[str, np
         "xy": f[..., c : c + 2],
         "edges": f[..., c + 2 : c + 6],
         "seen": f[..., c + 6],
+        "offset": f[..., c + 7 : c + 9],
     }
 
 
@@ -36,12 +37,36 @@ def test_own_node_first_then_nearest_with_self_teammate_and_role_columns() -> No
     state = state_of([[10, 10], [40, 10], [12, 10], [80, 80]], [0, 1, 2, 2])
     graphs.reset(state, 84, 84)
     nodes, mask, index = graphs.build(state, np.array([0, 1]), 84, 84)
-    assert nodes.shape == (2, 4, graphs.node_size) and graphs.node_size == 2 * 10
+    assert nodes.shape == (2, 4, graphs.node_size) and graphs.node_size == 2 * 12
     assert index.tolist() == [[0, 2, 1, 3], [1, 2, 0, 3]]
     assert mask.tolist() == [[1, 1, 1, 1], [1, 1, 1, 1]]
     cat = frame(nodes, graphs)["cat"]
     assert cat[0].tolist() == [[1, 0, 0], [0, 0, 1], [0, 1, 0], [0, 0, 1]]
     assert cat[1].tolist() == [[1, 0, 0], [0, 0, 1], [0, 1, 0], [0, 0, 1]]
+
+
+def test_offsets_are_from_the_viewers_own_node_in_each_frame() -> None:
+    graphs = make(k=2, history=2)
+    state = state_of([[0, 0], [83, 0], [83, 83]], [0, 1, 2])
+    graphs.reset(state, 84, 84)
+    moved = state_of([[83, 83], [83, 0], [83, 83]], [0, 1, 2])
+    graphs.push(moved, 84, 84)
+    nodes, _, index = graphs.build(moved, np.array([0, 1]), 84, 84)
+    now, before = frame(nodes, graphs, 0)["offset"], frame(nodes, graphs, 1)["offset"]
+    assert index[0].tolist() == [0, 2, 1]
+    assert now[0].tolist() == [[0, 0], [0, 0], [0, -1]]
+    assert before[0].tolist() == [[0, 0], [1, 1], [1, 0]]
+    assert index[1].tolist() == [1, 0, 2] or index[1].tolist() == [1, 2, 0]
+    assert now[1, 0].tolist() == [0, 0] and now[1, 1:].tolist() == [[0, 1], [0, 1]]
+
+
+def test_an_agent_without_its_own_track_gets_no_offsets() -> None:
+    graphs = make(k=1, history=1)
+    state = state_of([[0, 0], [83, 83]], [0, 2])
+    graphs.reset(state, 84, 84)
+    nodes, mask, _ = graphs.build(state, np.array([0, -1]), 84, 84)
+    assert mask[1].tolist() == [0, 1]
+    assert frame(nodes, graphs)["offset"][1].tolist() == [[0, 0], [0, 0]]
 
 
 def test_coordinates_and_edge_distances_are_normalised() -> None:
