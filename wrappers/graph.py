@@ -68,6 +68,8 @@ class TrackletGraphs:
         self._affine_size = (0, 0)
         self._affine_scaled = self._affine
         self._rows: np.ndarray | None = None
+        # Pushes until no history frame can be a missing one (a track born within the window).
+        self._gaps = 0
         self._rows_cache = np.arange(0)
         self._ones_cache = np.ones((0, 0), dtype=np.float32)
 
@@ -113,12 +115,14 @@ class TrackletGraphs:
         self._rows = np.zeros((len(state) + 1, self.history, self.frame_size), dtype=np.float32)
         self._fill(self._rows[:, 0], state, height, width)
         self._rows[:, 1:] = self._rows[:, :1]
+        self._gaps = 0 if state.born.all() else self.history
 
     def push(self, state: TrackState, height: int, width: int) -> None:
         """Append a frame (the tracks must be the ones of this episode)."""
         assert self._rows is not None, "reset() first"
         self._rows[:, 1:] = self._rows[:, :-1]
         self._fill(self._rows[:, 0], state, height, width)
+        self._gaps = max(self._gaps - 1, 0) if state.born.all() else self.history
 
     def build(
         self, state: TrackState, ego: np.ndarray, height: int, width: int
@@ -162,7 +166,7 @@ class TrackletGraphs:
             nodes = self._rows[order]  # (A, K + 1, history, F)
             nodes[:, 0, :, 1] = 0.0
             nodes[:, 1:, :, 0] = 0.0
-            self._offsets(nodes)
+            self._offsets(nodes, complete=self._gaps == 0)
             return nodes.reshape(a, k1, self.node_size), self._ones(a, k1), order
         index = np.full((a, k1), t, dtype=np.int64)
         index[:, : order.shape[1]] = order
@@ -176,17 +180,23 @@ class TrackletGraphs:
         own = (index == ego[:, None])[:, :, None]
         nodes[..., 0] *= own
         nodes[..., 1] *= ~own
-        self._offsets(nodes)
+        self._offsets(nodes, complete=False)
         return (
             nodes.reshape(a, k1, self.node_size),
             valid.astype(np.float32),
             np.where(valid, index, -1),
         )
 
-    def _offsets(self, nodes: np.ndarray) -> None:
-        """Fill ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)`` from node 0 (own or padding)."""
+    def _offsets(self, nodes: np.ndarray, complete: bool) -> None:
+        """Fill ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)`` from node 0 (own or padding).
+
+        ``complete``: every frame of every node exists (no padding, no frame before a birth).
+        """
         g = self._geo
         xy = nodes[..., g : g + 2]
+        if complete:
+            np.multiply(xy - xy[:, :1], 0.5, out=nodes[..., g + 7 : g + 9])
+            return
         # d_left + d_right is 1 in a frame that exists and 0 in a zero (missing) frame.
         present = nodes[..., g + 2] + nodes[..., g + 3]
         both = (present * present[:, :1])[..., None]

@@ -143,3 +143,38 @@ def test_seen_flag_follows_the_tracker() -> None:
     nodes, _, _ = graphs.build(state, np.array([0, -1]), 84, 84)
     assert frame(nodes, graphs, 0)["seen"][0].tolist() == [1, 0]
     assert frame(nodes, graphs, 1)["seen"][0].tolist() == [1, 1]
+
+
+def expected_offsets(nodes: np.ndarray, graphs: TrackletGraphs, t: int) -> np.ndarray:
+    """Offsets from the xy columns: (xy - own xy) / 2 where both frames exist, else 0."""
+    parts = frame(nodes, graphs, t)
+    present = parts["edges"][..., 0] + parts["edges"][..., 1]
+    both = present * present[:, :1]
+    return (parts["xy"] - parts["xy"][:, :1]) / 2 * both[..., None]
+
+
+def test_offsets_stay_zero_before_a_late_birth_and_agree_once_the_history_is_complete() -> None:
+    graphs = make(k=2, history=3)
+    tracker = Tracker(n_tracks=3)
+    roles = np.array([0, 1, 2])
+    first = Detections(np.array([[10.0, 10.0], [40.0, 10.0]]), np.array([0, 1]), ROLES)
+    state = tracker.update(first)
+    graphs.reset(state, 84, 84)
+    everyone = Detections(np.array([[11.0, 10.0], [40.0, 12.0], [70.0, 70.0]]), roles, ROLES)
+    for step in range(5):
+        state = tracker.update(everyone)
+        graphs.push(state, 84, 84)
+        nodes, mask, _ = graphs.build(state, np.array([0, 1]), 84, 84)
+        assert mask.all()
+        for t in range(3):
+            np.testing.assert_allclose(
+                frame(nodes, graphs, t)["offset"], expected_offsets(nodes, graphs, t)
+            )
+        landmark = index_of(nodes, graphs)
+        if step < 2:  # the landmark's oldest frames predate its birth
+            assert frame(nodes, graphs, 2)["offset"][0, landmark].tolist() == [0, 0]
+
+
+def index_of(nodes: np.ndarray, graphs: TrackletGraphs) -> int:
+    """The node of agent 0's graph that is the landmark."""
+    return int(np.flatnonzero(frame(nodes, graphs)["cat"][0, :, 2])[0])
