@@ -29,10 +29,10 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
     each detection with probability ``drop_rate``, track (``tracker``), and build per agent the
     nodes of its own track and its ``k`` nearest tracks, each node the last ``history`` frames
     of [role one-hot ("self", "teammate", other roles), coordinates in [-1, 1], distances to the
-    four image edges, seen flag] (see ``wrappers.graph``). Rewards, terminations and infos pass
-    through unchanged; tracks reset on ``reset()``.
+    four image edges, seen flag, offset from the agent's own node] (see ``wrappers.graph``).
+    Rewards, terminations and infos pass through unchanged; tracks reset on ``reset()``.
 
-    Observation space of every agent, with ``D = history * (n_categories + 7)``:
+    Observation space of every agent, with ``D = history * (n_categories + 9)``:
 
     - ``obs_format="dict"``: ``Dict(nodes=Box((k + 1, D)), mask=Box(0, 1, (k + 1,)))``;
     - ``obs_format="box"``: ``Box((k + 1, D + 1))``, the mask as the last column.
