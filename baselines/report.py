@@ -33,8 +33,15 @@ def seed_stats(runs: list[dict[str, Any]]) -> tuple[float, float]:
     return float(finals.mean()), float(finals.std())
 
 
-def table1(results: list[dict[str, Any]]) -> str:
-    """Table I layout: rows = baselines, columns = (task, N); each cell ours, then the paper's."""
+Reference = dict[tuple[str, int], tuple[float, float]]
+"""``{(task, N): (mean, std over seeds)}`` of the random policy."""
+
+
+def table1(results: list[dict[str, Any]], reference: Reference | None = None) -> str:
+    """Table I layout: rows = baselines, columns = (task, N); each cell ours, then the paper's.
+
+    ``reference``: the random policy's figures, a last row (the paper has none).
+    """
     groups = group(results)
     head = ["Inter. Rep.", "Arch."]
     for task, n in TABLE1_COLUMNS:
@@ -54,6 +61,12 @@ def table1(results: list[dict[str, Any]]) -> str:
                 cells.append(f"— / {paper}")
         cells.append(f"{np.mean(speeds):,.0f}" if speeds else "—")
         lines.append("| " + " | ".join(cells) + " |")
+    if reference:
+        cells = ["Random policy", "—"]
+        for task, n in TABLE1_COLUMNS:
+            ref = reference.get((task, n))
+            cells.append(f"{_fmt(*ref)} / —" if ref else "— / —")
+        lines.append("| " + " | ".join([*cells, "—"]) + " |")
     return "\n".join(lines)
 
 
@@ -73,8 +86,9 @@ def table2(results: list[dict[str, Any]], rates: Iterable[float] = (0.0, 0.1, 0.
     return "\n".join(lines)
 
 
-def claims(results: list[dict[str, Any]]) -> list[str]:
-    """The issue's acceptance checks, one line each, with the numbers."""
+def claims(results: list[dict[str, Any]], reference: Reference | None = None) -> list[str]:
+    """The issue's acceptance checks, one line each, with the numbers; with ``reference``,
+    also whether each baseline beats the random policy by more than the seed spread."""
     groups = group(results)
     out = []
     for task, n in TABLE1_COLUMNS:
@@ -82,6 +96,20 @@ def claims(results: list[dict[str, Any]]) -> list[str]:
         if not gcn:
             continue
         g_mean, g_std = seed_stats(gcn)
+        if reference and (task, n) in reference:
+            r_mean, r_std = reference[(task, n)]
+            for name in BASELINES.values():
+                runs = groups.get((name, task, n, 0.0))
+                if not runs:
+                    continue
+                b_mean, b_std = seed_stats(runs)
+                gap, spread = b_mean - r_mean, max(b_std, r_std)
+                verdict = "yes" if gap > spread else "no"
+                out.append(
+                    f"- {task} N={n}: {name} beats the random policy by more than the seed "
+                    f"spread: {verdict} ({b_mean:.1f} ± {b_std:.1f} vs {r_mean:.1f} ± "
+                    f"{r_std:.1f}, gap {gap:+.1f})"
+                )
         for other in ("None+CNN", "Segmentation+CNN", "Tracklets+MLP"):
             runs = groups.get((other, task, n, 0.0))
             if not runs:
@@ -101,8 +129,11 @@ def claims(results: list[dict[str, Any]]) -> list[str]:
     return out
 
 
-def curves_png(results: list[dict[str, Any]], path: str | Path) -> Path:
-    """Evaluation reward vs agent-steps: mean over seeds and the min-max band, per study cell."""
+def curves_png(
+    results: list[dict[str, Any]], path: str | Path, reference: Reference | None = None
+) -> Path:
+    """Evaluation reward vs agent-steps: mean over seeds and the min-max band, per study cell;
+    the random policy's level (``reference``) as a dashed line."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -129,6 +160,8 @@ def curves_png(results: list[dict[str, Any]], path: str | Path) -> Path:
             values = np.array([[e["mean"] for e in r["evaluations"][:length]] for r in runs])
             ax.plot(steps, values.mean(axis=0), label=label)
             ax.fill_between(steps, values.min(axis=0), values.max(axis=0), alpha=0.2)
+        if reference and (task, n) in reference:
+            ax.axhline(reference[(task, n)][0], color="grey", ls="--", lw=1, label="random policy")
         title = f"{TASK_TITLES[task]} N={n}" + (" (Tracklets+GCN dropout)" if is_drop else "")
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("agent-steps")

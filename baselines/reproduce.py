@@ -38,7 +38,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from baselines.config import BASELINES, PPOConfig, TrainArgs, to_dict
+from baselines.envs import make_vmpe_vec_env
+from baselines.evaluation import paper_reward, random_act, team_returns
 from baselines.report import claims, curves_png, table1, table2
 from baselines.results import command_line, read_json, versions, write_json
 
@@ -202,6 +206,40 @@ def reproduce(
     return summary
 
 
+def random_reference(tier: Tier, repeats: int = 10) -> dict[tuple[str, int], tuple[float, float]]:
+    """The random policy on each Table I cell of ``tier``, by the runs' evaluation protocol.
+
+    For each seed ``s``: ``repeats`` evaluations of uniformly random actions (generator seeds
+    ``100 * s + r``) on the evaluation episodes of seed ``s`` (the start states every run of
+    that seed is evaluated on), averaged like the final metric averages its last ten
+    evaluations. Returns ``{(task, N): (mean, std over seeds)}`` in the paper's convention.
+    """
+    from baselines.train import EVAL_SEED
+
+    out: dict[tuple[str, int], tuple[float, float]] = {}
+    for task, n in tier.cells:
+        venv = make_vmpe_vec_env(task, tier.eval_episodes, representation="pixels", N=n)
+        n_actions = int(venv.action_space.n)
+        per_seed = []
+        for s in tier.seeds:
+            means = [
+                paper_reward(
+                    team_returns(
+                        random_act(venv.num_envs, n_actions, 100 * s + r),
+                        venv,
+                        n,
+                        EVAL_SEED + 1000 * s,
+                    ),
+                    n,
+                ).mean()
+                for r in range(repeats)
+            ]
+            per_seed.append(float(np.mean(means)))
+        venv.close()
+        out[(task, n)] = (float(np.mean(per_seed)), float(np.std(per_seed)))
+    return out
+
+
 def _progress(log: Any, i: int, total: int, r: dict[str, Any]) -> None:
     drop = f" drop {r['drop_rate']:.0%}" if r["drop_rate"] else ""
     print(
@@ -218,7 +256,8 @@ def write_report(
 ) -> dict[str, Any]:
     """``results.md``, ``curves.png`` and ``summary.json`` of a finished study."""
     v = versions()
-    curves_png(results, out / "curves.png")
+    reference = random_reference(tier)
+    curves_png(results, out / "curves.png", reference)
     first = results[0] if results else {}
     lines = [
         f"# VMPE baselines: {tier.name} tier",
@@ -238,7 +277,10 @@ def write_report(
         "",
         "## Table I layout: final metric, ours / paper",
         "",
-        table1(results),
+        table1(results, reference),
+        "",
+        "The random-policy row: uniformly random actions on the same evaluation episodes "
+        "(ten repeats per seed, like the final metric's ten evaluations).",
         "",
         "## Table II layout: Tracklets+GCN vs detection drop rate, ours / paper",
         "",
@@ -246,7 +288,7 @@ def write_report(
         "",
         "## Checks of issue 5",
         "",
-        *(claims(results) or ["- no comparable runs"]),
+        *(claims(results, reference) or ["- no comparable runs"]),
         "",
         "![training curves](curves.png)",
         "",
@@ -255,6 +297,10 @@ def write_report(
     summary = {
         "tier": tier.name,
         "wall_time_s": round(wall, 1),
+        "random_policy": [
+            {"task": task, "agents": n, "mean": m, "std": sd}
+            for (task, n), (m, sd) in reference.items()
+        ],
         "versions": v,
         "command": command_line(),
         "runs": [

@@ -77,6 +77,11 @@ def test_reproduce_smoke_tier(tmp_path: Path) -> None:
     assert (out / "curves.png").stat().st_size > 0
     summary = json.loads((out / "summary.json").read_text())
     assert len(summary["runs"]) == 5
+    assert "| Random policy | — |" in text
+    assert "Tracklets+GCN beats the random policy by more than the seed spread" in text
+    (reference,) = summary["random_policy"]
+    assert reference["task"] == "navigation" and reference["agents"] == 3
+    assert reference["mean"] < 0 and reference["std"] == 0.0  # one seed
     again = run_cli("baselines.reproduce", "--tier", "smoke", "--out", str(out), "--jobs", "1")
     assert "0 to train" in again.stdout
 
@@ -98,3 +103,12 @@ def test_main_job_cli(tmp_path: Path) -> None:
     assert "vs random" in p.stdout
     for name in ("curve.png", "trained.gif", "random.gif", "summary.json"):
         assert (out / name).stat().st_size > 0
+
+
+def test_random_reference_replays_the_runs_evaluation_episodes() -> None:
+    from baselines.reproduce import TIERS, random_reference
+
+    tier = TIERS["smoke"]
+    first, second = random_reference(tier, repeats=2), random_reference(tier, repeats=2)
+    assert first == second  # seeded: the same start states and the same random actions
+    assert random_reference(tier, repeats=1) != first  # more repeats, another average
