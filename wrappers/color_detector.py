@@ -11,7 +11,7 @@ from wrappers.blob_split import split_blob
 from wrappers.detections import Detections
 from wrappers.palette import RGB, check_color, check_palette, check_separated
 
-_MAX_ROLES = 63  # role bits live in one uint64 per pixel; bit 63 is never used
+_MAX_BIT_ROLES = 63  # role bits live in one uint64 per pixel; bit 63 is never used
 
 SPLIT_AREA_RATIO = 1.3
 """A ``split_area`` role's blob is split above this many single-object areas. The pixel count of
@@ -35,7 +35,8 @@ class ColorDetector:
     Args:
         palette: ``{role name: (r, g, b)}``; the order defines the role indices.
         tolerance: per-channel colour tolerance, ``0`` (exact, for renderers without
-            anti-aliasing) to 127.
+            anti-aliasing) to 127. Palettes of more than 63 roles need ``tolerance=0`` (their
+            pixels are looked up by exact colour).
         min_area: blobs with fewer pixels are ignored.
         background: the background colour, skipped before classification (a fast path: most
             pixels are background); ``None`` classifies every pixel.
@@ -61,12 +62,15 @@ class ColorDetector:
     ) -> None:
         who = type(self).__name__
         colours = check_palette(who, palette)
-        if len(colours) > _MAX_ROLES:
-            raise ValueError(f"{who}: palette has {len(colours)} roles; allowed: at most 63")
         if isinstance(tolerance, bool) or not isinstance(tolerance, (int, np.integer)):
             raise TypeError(f"{who}: tolerance must be an int in 0..127, got {tolerance!r}")
         if not 0 <= tolerance <= 127:
             raise ValueError(f"{who}: tolerance must be an int in 0..127, got {tolerance!r}")
+        if len(colours) > _MAX_BIT_ROLES and tolerance:
+            raise ValueError(
+                f"{who}: palette has {len(colours)} roles with tolerance={tolerance}; allowed: "
+                f"at most {_MAX_BIT_ROLES} roles with a tolerance, any number with tolerance=0"
+            )
         if isinstance(min_area, bool) or not isinstance(min_area, (int, np.integer)):
             raise TypeError(f"{who}: min_area must be an int >= 1, got {min_area!r}")
         if min_area < 1:
@@ -102,11 +106,15 @@ class ColorDetector:
         self.connectivity = int(connectivity)
         self.single: frozenset[str] = frozenset(single)
         self._has_single = bool(self.single)
+        # Class ids: 0 for no role, 1 + role index; uint16 once they outgrow uint8.
+        self.class_dtype: type[np.unsignedinteger] = (
+            np.uint8 if len(self.roles) < 256 else np.uint16
+        )
         multi = np.array([False] + [r not in self.single for r in self.roles])
         ids = np.arange(len(self.roles) + 1)
         # Class id for the connected-components pass, 0 for single-object roles; the base added
         # to a pixel's component label: its class id (single roles) or after them (the others).
-        self._cc_class = np.where(multi, ids, 0).astype(np.uint8)
+        self._cc_class = np.where(multi, ids, 0).astype(self.class_dtype)
         self._label_base = np.where(multi, len(self.roles) + 1, ids)
         self._n_multi = int(multi.sum())
         self.split_area: dict[str, float] = {r: float(v) for r, v in split.items()}
@@ -124,12 +132,22 @@ class ColorDetector:
             bg = np.array(self.background, dtype=np.int64)
             self._bg_lo = np.clip(bg - self.tolerance, 0, 255).astype(np.uint8)
             self._bg_hi = np.clip(bg + self.tolerance, 0, 255).astype(np.uint8)
+        # Beyond 63 roles (exact colours only): sorted 24-bit colour keys, looked up by bisection.
+        self._keys: np.ndarray | None = None
+        if len(colours) > _MAX_BIT_ROLES:
+            packed = np.array(
+                [(r << 16) | (g << 8) | b for r, g, b in colours.values()], dtype=np.int64
+            )
+            order = np.argsort(packed)
+            self._keys = packed[order]
+            self._key_class = (order + 1).astype(self.class_dtype)
         # Per-channel lookup tables of role bits: a pixel's roles are the AND of its three
         # channels' entries, so classification costs three gathers whatever the palette size.
         # Up to 8 roles fit uint8 bits, read back through a 256-entry table.
         small = len(colours) <= 8
         self._channel_bits = np.zeros((3, 256), dtype=np.uint8 if small else np.uint64)
-        for k, colour in enumerate(colours.values()):
+        bit_colours = colours.values() if self._keys is None else ()
+        for k, colour in enumerate(bit_colours):
             for c in range(3):
                 lo, hi = max(0, colour[c] - self.tolerance), min(255, colour[c] + self.tolerance)
                 self._channel_bits[c, lo : hi + 1] |= self._channel_bits.dtype.type(1 << k)
@@ -139,7 +157,7 @@ class ColorDetector:
             self._bit_lut[1 << np.arange(len(colours))] = np.arange(1, len(colours) + 1)
         self._empty = Detections.empty(self.roles)
         self._none = np.zeros(0, dtype=np.int32)
-        self._none_cls = np.zeros(0, dtype=np.uint8)
+        self._none_cls = np.zeros(0, dtype=self.class_dtype)
 
     def __repr__(self) -> str:
         return (
@@ -168,6 +186,10 @@ class ColorDetector:
             x, y = points[:, 0], points[:, 1]
             idx = y * image.shape[1] + x
         px = np.take(image.reshape(-1, 3), idx, axis=0)
+        if self._keys is not None:
+            cls = self._lookup_keys(px)
+            keep = cls > 0
+            return idx[keep], x[keep], y[keep], cls[keep]
         tables = self._channel_bits
         bits = np.take(tables[0], px[:, 0])
         bits &= np.take(tables[1], px[:, 1])
@@ -179,6 +201,14 @@ class ColorDetector:
             idx, x, y, cls = idx[keep], x[keep], y[keep], cls[keep]
         return idx, x, y, cls
 
+    def _lookup_keys(self, px: np.ndarray) -> np.ndarray:
+        """Class id of each ``(N, 3)`` pixel by exact colour (palettes beyond 63 roles)."""
+        assert self._keys is not None
+        p = px.astype(np.int64)
+        key = (p[:, 0] << 16) | (p[:, 1] << 8) | p[:, 2]
+        at = np.minimum(np.searchsorted(self._keys, key), self._keys.size - 1)
+        return np.where(self._keys[at] == key, self._key_class[at], 0).astype(self.class_dtype)
+
     def _bits_to_class(self, bits: np.ndarray) -> np.ndarray:
         """Class id of each single-bit role mask, 0 for no bit."""
         if self._bit_lut is not None:
@@ -187,9 +217,12 @@ class ColorDetector:
         return np.frexp(bits.astype(np.float64))[1].astype(np.uint8)
 
     def classify(self, image: np.ndarray) -> np.ndarray:
-        """Per-pixel class ids ``(H, W)`` uint8: 0 for no role, ``i`` for ``roles[i - 1]``."""
+        """Per-pixel class ids ``(H, W)``: 0 for no role, ``i`` for ``roles[i - 1]``.
+
+        ``uint8``, or ``uint16`` for palettes of 256 roles or more (``class_dtype``).
+        """
         idx, _, _, cls = self._classify_sparse(image)
-        labels = np.zeros(image.shape[0] * image.shape[1], dtype=np.uint8)
+        labels = np.zeros(image.shape[0] * image.shape[1], dtype=self.class_dtype)
         labels[idx] = cls
         return labels.reshape(image.shape[:2])
 
@@ -280,12 +313,13 @@ class ColorDetector:
 
         Pixels of class 0 are left out (label 0).
         """
-        labels = np.zeros(shape[0] * shape[1], dtype=np.uint8)
+        labels = np.zeros(shape[0] * shape[1], dtype=self.class_dtype)
         labels[idx] = cls
         labels = labels.reshape(shape)
         # One pass over all roles' pixels at once; only blobs where two roles touch need a
-        # second, per-role pass.
-        n, components = cv2.connectedComponents(labels, connectivity=self.connectivity)
+        # second, per-role pass. OpenCV labels 8-bit images: wider class ids go in as a mask.
+        binary = labels if labels.dtype == np.uint8 else (labels > 0).view(np.uint8)
+        n, components = cv2.connectedComponents(binary, connectivity=self.connectivity)
         comp = np.take(components.reshape(-1), idx)
         if self._n_multi < 2:
             return comp, n
@@ -299,7 +333,7 @@ class ColorDetector:
             ys, xs, inside_cls = y[inside], x[inside], cls[inside]
             y0, x0 = int(ys.min()), int(xs.min())
             crop = labels[y0 : int(ys.max()) + 1, x0 : int(xs.max()) + 1]
-            roles = np.flatnonzero(per_comp[mixed].any(axis=0)).astype(np.uint8)
+            roles = np.flatnonzero(per_comp[mixed].any(axis=0)).astype(self.class_dtype)
             h, w = crop.shape
             bands = np.zeros((h, roles.size, w + 1), dtype=np.uint8)
             np.equal(crop[:, None, :], roles[None, :, None], out=bands[:, :, :w].view(bool))

@@ -188,5 +188,25 @@ def test_palettes_beyond_eight_roles_use_wide_role_bits() -> None:
     d = ColorDetector(palette)(image)
     assert sorted(d.labels) == sorted(palette)
     assert nearest_error(d, centres).max() < 0.3
-    with pytest.raises(ValueError, match="at most 63"):
-        ColorDetector({f"r{i}": (i, i // 256, 0) for i in range(64)})
+    with pytest.raises(ValueError, match="at most 63 roles with a tolerance"):
+        ColorDetector({f"r{i}": (4 * i, 0, 0) for i in range(64)}, tolerance=1)
+
+
+@pytest.mark.parametrize("n_roles", [64, 300])
+def test_palettes_beyond_63_roles_are_read_by_exact_colour(n_roles: int) -> None:
+    rng = np.random.default_rng(n_roles)
+    codes = rng.choice(255**3, size=n_roles, replace=False)
+    palette = {
+        f"r{i}": (int(c // 255**2), int(c // 255 % 255), int(c % 255)) for i, c in enumerate(codes)
+    }
+    shown = rng.choice(n_roles, size=40, replace=False)
+    centres = np.array([[8.0 + 14 * (i % 8), 8.0 + 14 * (i // 8)] for i in range(40)])
+    colours = [palette[f"r{j}"] for j in shown]
+    image = draw_scene(centres, [3.0] * 40, colours, size=(120, 120))
+    detector = ColorDetector(palette)
+    d = detector(image)
+    assert sorted(d.labels) == sorted(f"r{j}" for j in shown)
+    assert nearest_error(d, centres).max() < 0.3
+    labels = detector.classify(image)
+    assert labels.dtype == (np.uint8 if n_roles < 256 else np.uint16)
+    assert set(np.unique(labels).tolist()) == {0, *(int(j) + 1 for j in shown)}

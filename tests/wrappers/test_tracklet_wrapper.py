@@ -294,3 +294,18 @@ def test_default_detector_comes_from_the_palette_with_agents_as_single_objects()
     assert all(obs[a]["nodes"][0, 0] == 1 for a in env.possible_agents)
     with pytest.raises(ValueError, match=r"VectorEnv has no \.palette for the default detector"):
         SemanticTrackletWrapper(VectorEnv())
+
+
+def test_default_detector_serves_teams_beyond_63_colours() -> None:
+    env = SemanticTrackletWrapper(make_task("cooperative_navigation_v0", N=70))
+    assert len(env.unwrapped.palette) == 71
+    obs, infos = env.reset(seed=0)
+    for _ in range(3):
+        objects = infos["agent_0"]["objects"]
+        for agent in env.possible_agents:
+            row = objects["role"].index(agent)
+            # A visible agent is found (its colour is its own role), a hidden one may not be.
+            if objects["visible"][row]:
+                assert env.ego_tracks[env.possible_agents.index(agent)] >= 0, agent
+            assert env.observation_space(agent).contains(obs[agent])
+        obs, _, _, _, infos = env.step(dict.fromkeys(env.agents, 0))
