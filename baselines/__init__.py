@@ -5,20 +5,33 @@ Command lines: ``python -m baselines.train`` (one run), ``python -m baselines.ev
 and II layouts, tiers ``smoke``, ``cpu``, ``large``) and ``python -m baselines.main_job``
 (a few minutes of Tracklets+GCN, its curve and GIFs vs a random policy).
 
-Modules: ``extractors`` (GCN, tracklet MLP, small CNN), ``representations`` (batched
-pixels, segmentation, tracklets over ``vmpe.vector_env``), ``envs`` (construction, and the
+Modules: ``extractors`` (GCN, tracklet MLP, small CNN, vector MLP), ``representations``
+(batched pixels, segmentation, tracklets over ``vmpe.vector_env``, and the ground-truth state
+vectors as a reference), ``envs`` (construction, and the
 generic PettingZoo path through SuperSuit), ``config`` (arguments and the shared PPO
 hyperparameters), ``policies``, ``evaluation`` (protocol and reward convention),
 ``checkpoints``, ``results``, ``report``, ``paper`` (the paper's numbers), ``gif``.
 """
 
-from baselines.config import BASELINES, PPOConfig, TrainArgs
+from baselines.config import BASELINES, REFERENCES, PPOConfig, TrainArgs
 from baselines.envs import PixelObservation, make_pettingzoo_vec_env, make_vmpe_vec_env
-from baselines.extractors import GCNExtractor, GCNLayer, SmallCNN, TrackletMLPExtractor
-from baselines.representations import PixelsVecEnv, SegmentationVecEnv, TrackletVecEnv
+from baselines.extractors import (
+    GCNExtractor,
+    GCNLayer,
+    SmallCNN,
+    TrackletMLPExtractor,
+    VectorMLPExtractor,
+)
+from baselines.representations import (
+    PixelsVecEnv,
+    SegmentationVecEnv,
+    StateVecEnv,
+    TrackletVecEnv,
+)
 
 __all__ = [
     "BASELINES",
+    "REFERENCES",
     "GCNExtractor",
     "GCNLayer",
     "PPOConfig",
@@ -26,9 +39,11 @@ __all__ = [
     "PixelsVecEnv",
     "SegmentationVecEnv",
     "SmallCNN",
+    "StateVecEnv",
     "TrackletMLPExtractor",
     "TrackletVecEnv",
     "TrainArgs",
+    "VectorMLPExtractor",
     "make_pettingzoo_vec_env",
     "make_vmpe_vec_env",
 ]

@@ -19,6 +19,16 @@ BASELINES: dict[tuple[str, str], str] = {
 }
 """The paper's four baselines: (representation, architecture) -> the paper's row name."""
 
+REFERENCES: dict[tuple[str, str], str] = {("state", "mlp"): "State+MLP"}
+"""Reference runs that are not in the paper: the ground-truth state vectors (vmpe's
+``obs_type="state"``, MPE's observations) into an MLP. Not visual; what PPO reaches at the same
+budget when perception is perfect."""
+
+PAIRS: dict[tuple[str, str], str] = {**BASELINES, **REFERENCES}
+"""Every (representation, architecture) pair that can be trained."""
+
+REPRS = ("pixels", "segmentation", "tracklets", "state")
+
 ARCHS = ("cnn", "mlp", "gcn")
 
 
@@ -97,7 +107,7 @@ class TrainArgs:
     @property
     def baseline(self) -> str:
         """The paper's name of this representation/architecture pair."""
-        return BASELINES[(self.repr, self.arch)]
+        return PAIRS[(self.repr, self.arch)]
 
     @property
     def rollout_steps(self) -> int:
@@ -128,15 +138,16 @@ def check_args(args: TrainArgs) -> None:
     """Raise ``ValueError`` with what is allowed for an impossible combination of arguments."""
     if args.task not in TASKS:
         raise ValueError(f"--task must be one of {tuple(TASKS)}, got {args.task!r}")
-    if args.repr not in ("pixels", "segmentation", "tracklets"):
-        raise ValueError(f"--repr must be pixels, segmentation or tracklets, got {args.repr!r}")
+    if args.repr not in REPRS:
+        raise ValueError(f"--repr must be one of {REPRS}, got {args.repr!r}")
     if args.arch not in ARCHS:
         raise ValueError(f"--arch must be one of {ARCHS}, got {args.arch!r}")
-    if (args.repr, args.arch) not in BASELINES:
-        pairs = ", ".join(f"--repr {r} --arch {a}" for r, a in BASELINES)
+    if (args.repr, args.arch) not in PAIRS:
+        pairs = ", ".join(f"--repr {r} --arch {a}" for r, a in PAIRS)
         raise ValueError(
-            f"--repr {args.repr} cannot be used with --arch {args.arch}: images go to the CNN "
-            f"and tracklet graphs to the MLP or GCN. Allowed pairs: {pairs}"
+            f"--repr {args.repr} cannot be used with --arch {args.arch}: images go to the CNN, "
+            f"tracklet graphs to the MLP or GCN and state vectors to the MLP. Allowed pairs: "
+            f"{pairs}"
         )
     if args.drop_rate and args.repr != "tracklets":
         raise ValueError(

@@ -27,6 +27,7 @@ from baselines.representations import (
     REPRESENTATIONS,
     PixelsVecEnv,
     SegmentationVecEnv,
+    StateVecEnv,
     TrackletVecEnv,
 )
 from wrappers.base import ObservationWrapperBase
@@ -69,7 +70,8 @@ def make_vmpe_vec_env(
     Args:
         task: ``navigation``, ``prey_predator`` or ``push`` (or the vmpe module name).
         num_arenas: arenas stepped together.
-        representation: ``pixels``, ``segmentation`` or ``tracklets``.
+        representation: ``pixels``, ``segmentation``, ``tracklets`` or ``state`` (the
+            ground-truth vectors, a reference).
         N: team size.
         seed: if given, arena ``b`` is seeded with ``seed + b`` at the first reset.
         k, history, drop_rate: tracklet options (``tracklets`` only).
@@ -82,11 +84,19 @@ def make_vmpe_vec_env(
             f"drop_rate={drop_rate} drops detections, which only the tracklets representation "
             f"has; use representation='tracklets' or drop_rate=0"
         )
+    obs_type = "state" if representation == "state" else "rgb"
     base = vmpe.vector_env(
-        task_module_name(task), num_arenas, N=N, image_size=image_size, max_cycles=EPISODE_STEPS
+        task_module_name(task),
+        num_arenas,
+        N=N,
+        image_size=image_size,
+        max_cycles=EPISODE_STEPS,
+        obs_type=obs_type,
     )
-    if representation == "pixels":
-        venv: VecEnv = PixelsVecEnv(base)
+    if representation == "state":
+        venv: VecEnv = StateVecEnv(base)
+    elif representation == "pixels":
+        venv = PixelsVecEnv(base)
     elif representation == "segmentation":
         venv = SegmentationVecEnv(base)
     else:

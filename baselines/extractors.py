@@ -5,6 +5,8 @@
 - :class:`TrackletMLPExtractor`: the same observation flattened into an MLP (Tracklets+MLP).
 - :class:`SmallCNN`: one CNN for images, used unchanged for pixels (None+CNN) and for
   segmentation maps (Segmentation+CNN); only its number of input channels differs.
+- :class:`VectorMLPExtractor`: the MLP of :class:`TrackletMLPExtractor` on a flat vector (the
+  State+MLP reference on ground-truth state vectors).
 
 Tracklet observations are ``Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,)))``, the agent's own
 node first, as ``wrappers.SemanticTrackletWrapper(obs_format="dict")`` makes them.
@@ -124,17 +126,46 @@ class TrackletMLPExtractor(BaseFeaturesExtractor):
                 f"TrackletMLPExtractor: hidden must be positive layer sizes, got {hidden!r}"
             )
         super().__init__(observation_space, features_dim=hidden[-1])
-        layers: list[nn.Module] = []
-        width = rows * size + rows
-        for h in hidden:
-            layers += [nn.Linear(width, h), nn.ReLU()]
-            width = h
-        self.mlp = nn.Sequential(*layers)
+        self.mlp = _mlp(rows * size + rows, hidden)
 
     def forward(self, observations: dict[str, torch.Tensor]) -> torch.Tensor:
         mask = observations["mask"]
         nodes = (observations["nodes"] * mask[..., None]).flatten(1)
         return self.mlp(torch.cat((nodes, mask), dim=1))
+
+
+def _mlp(width: int, hidden: tuple[int, ...]) -> nn.Sequential:
+    layers: list[nn.Module] = []
+    for h in hidden:
+        layers += [nn.Linear(width, h), nn.ReLU()]
+        width = h
+    return nn.Sequential(*layers)
+
+
+class VectorMLPExtractor(BaseFeaturesExtractor):
+    """A flat vector into the same MLP as :class:`TrackletMLPExtractor` (State+MLP).
+
+    Args:
+        observation_space: ``Box((D,))``.
+        hidden: hidden layer sizes; the last one is ``features_dim``.
+    """
+
+    def __init__(self, observation_space: spaces.Box, hidden: Sequence[int] = (128, 128)) -> None:
+        if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 1:
+            raise TypeError(
+                f"VectorMLPExtractor: observation space must be a flat Box((D,)), got "
+                f"{observation_space}"
+            )
+        hidden = tuple(int(h) for h in hidden)
+        if not hidden or min(hidden) < 1:
+            raise ValueError(
+                f"VectorMLPExtractor: hidden must be positive layer sizes, got {hidden!r}"
+            )
+        super().__init__(observation_space, features_dim=hidden[-1])
+        self.mlp = _mlp(int(observation_space.shape[0]), hidden)
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        return self.mlp(observations)
 
 
 class SmallCNN(BaseFeaturesExtractor):

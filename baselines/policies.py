@@ -4,18 +4,27 @@ from __future__ import annotations
 
 from typing import Any
 
+from gymnasium import spaces
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecEnv
 
 from baselines.config import PPOConfig
-from baselines.extractors import GCNExtractor, SmallCNN, TrackletMLPExtractor
+from baselines.extractors import (
+    GCNExtractor,
+    SmallCNN,
+    TrackletMLPExtractor,
+    VectorMLPExtractor,
+)
 
 
-def policy_spec(arch: str, ppo: PPOConfig) -> tuple[str, dict[str, Any]]:
+def policy_spec(
+    arch: str, ppo: PPOConfig, observation_space: spaces.Space | None = None
+) -> tuple[str, dict[str, Any]]:
     """SB3 policy name and ``policy_kwargs`` of an architecture (``cnn``, ``mlp``, ``gcn``).
 
     Policy and value share the extractor and have separate MLP heads
-    (``net_arch=dict(pi=..., vf=...)``), as in the paper.
+    (``net_arch=dict(pi=..., vf=...)``), as in the paper. ``mlp`` on a flat ``Box``
+    ``observation_space`` (state vectors) is the same MLP on the vector.
     """
     heads = {"net_arch": {"pi": list(ppo.pi_layers), "vf": list(ppo.vf_layers)}}
     width = ppo.features_dim
@@ -31,6 +40,12 @@ def policy_spec(arch: str, ppo: PPOConfig) -> tuple[str, dict[str, Any]]:
             "features_extractor_class": GCNExtractor,
             "features_extractor_kwargs": {"hidden": hidden},
         }
+    elif arch == "mlp" and isinstance(observation_space, spaces.Box):
+        extractor = {
+            "features_extractor_class": VectorMLPExtractor,
+            "features_extractor_kwargs": {"hidden": hidden},
+        }
+        return "MlpPolicy", {**extractor, **heads}
     elif arch == "mlp":
         extractor = {
             "features_extractor_class": TrackletMLPExtractor,
@@ -45,7 +60,7 @@ def make_model(
     arch: str, venv: VecEnv, ppo: PPOConfig, seed: int, tensorboard_log: str | None = None
 ) -> PPO:
     """A PPO model on ``venv`` with the shared hyperparameters (CPU)."""
-    policy, policy_kwargs = policy_spec(arch, ppo)
+    policy, policy_kwargs = policy_spec(arch, ppo, venv.observation_space)
     rollout = venv.num_envs * ppo.n_steps
     return PPO(
         policy,

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from baselines.config import BASELINES
+from baselines.config import BASELINES, PAIRS, REFERENCES
 from baselines.paper import TABLE1, TABLE1_COLUMNS, TABLE2, TASK_TITLES
 
 Key = tuple[str, int]
@@ -40,7 +40,8 @@ Reference = dict[tuple[str, int], tuple[float, float]]
 def table1(results: list[dict[str, Any]], reference: Reference | None = None) -> str:
     """Table I layout: rows = baselines, columns = (task, N); each cell ours, then the paper's.
 
-    ``reference``: the random policy's figures, a last row (the paper has none).
+    Reference runs (``REFERENCES``, e.g. State+MLP) and ``reference``, the random policy's
+    figures, are the last rows (the paper has neither).
     """
     groups = group(results)
     head = ["Inter. Rep.", "Arch."]
@@ -61,6 +62,16 @@ def table1(results: list[dict[str, Any]], reference: Reference | None = None) ->
                 cells.append(f"— / {paper}")
         cells.append(f"{np.mean(speeds):,.0f}" if speeds else "—")
         lines.append("| " + " | ".join(cells) + " |")
+    for (rep, arch), name in REFERENCES.items():
+        runs_by_cell = [groups.get((name, task, n, 0.0), []) for task, n in TABLE1_COLUMNS]
+        if not any(runs_by_cell):
+            continue
+        cells = [f"{rep.capitalize()} (reference)", arch.upper()]
+        speeds = []
+        for runs in runs_by_cell:
+            cells.append(f"{_fmt(*seed_stats(runs))} / —" if runs else "— / —")
+            speeds += [r["agent_steps_per_s"] for r in runs]
+        lines.append("| " + " | ".join([*cells, f"{np.mean(speeds):,.0f}"]) + " |")
     if reference:
         cells = ["Random policy", "—"]
         for task, n in TABLE1_COLUMNS:
@@ -98,7 +109,7 @@ def claims(results: list[dict[str, Any]], reference: Reference | None = None) ->
         g_mean, g_std = seed_stats(gcn)
         if reference and (task, n) in reference:
             r_mean, r_std = reference[(task, n)]
-            for name in BASELINES.values():
+            for name in PAIRS.values():
                 runs = groups.get((name, task, n, 0.0))
                 if not runs:
                     continue

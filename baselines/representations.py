@@ -10,6 +10,8 @@ Each is an SB3 ``VecEnvWrapper`` over :func:`vmpe.vector_env` (slots env-major: 
 - :class:`TrackletVecEnv` (``tracklets``): each agent's graph of its K nearest semantic
   tracklets, made per arena by the ``wrappers`` pieces (``ColorDetector``, ``Tracker``,
   ``TrackletGraphs``) exactly as ``wrappers.SemanticTrackletWrapper`` makes them for one env.
+- :class:`StateVecEnv` (``state``, a reference, not visual): the ground-truth MPE vectors of a
+  ``vmpe.vector_env(obs_type="state")``, unchanged.
 
 Agent identity for the CNN baselines: all agents see one image, so each slot gets a binary
 "self" channel (0 or 255): the pixels of the agent's own body. For pixels it is found by exact
@@ -27,7 +29,7 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
 from wrappers import ColorDetector, EgoResolver, Tracker, TrackletGraphs, TrackletStream
 
-REPRESENTATIONS = ("pixels", "segmentation", "tracklets")
+REPRESENTATIONS = ("pixels", "segmentation", "tracklets", "state")
 
 
 def _check_vmpe(who: str, venv: VecEnv) -> None:
@@ -254,3 +256,29 @@ class TrackletVecEnv(_ArenaVecEnv):
         for j, b in enumerate(ids.tolist()):
             nodes[j], mask[j] = self.streams[b].observe(images[j], bool(first[j]))
         return {"nodes": nodes.reshape(a * n, rows, size), "mask": mask.reshape(a * n, rows)}
+
+
+class StateVecEnv(VecEnvWrapper):
+    """The ground-truth state vectors of a ``vmpe.vector_env(obs_type="state")``, unchanged.
+
+    A reference, not a visual representation: what a policy gets when perception is perfect.
+    """
+
+    def __init__(self, venv: VecEnv) -> None:
+        space = venv.observation_space
+        if not hasattr(venv, "core") or not (
+            isinstance(space, spaces.Box) and space.dtype == np.float32 and len(space.shape) == 1
+        ):
+            raise TypeError(
+                f"StateVecEnv: venv must be a vmpe.vector_env with obs_type='state', got "
+                f"{type(venv).__name__} with observation space {space}"
+            )
+        super().__init__(venv)
+        self.num_arenas: int = venv.num_arenas
+        self.num_agents: int = venv.num_agents
+
+    def reset(self) -> Any:
+        return self.venv.reset()
+
+    def step_wait(self) -> tuple[Any, np.ndarray, np.ndarray, list[dict[str, Any]]]:
+        return self.venv.step_wait()

@@ -40,7 +40,7 @@ from typing import Any
 
 import numpy as np
 
-from baselines.config import BASELINES, PPOConfig, TrainArgs, to_dict
+from baselines.config import BASELINES, REFERENCES, PPOConfig, TrainArgs, to_dict
 from baselines.envs import make_vmpe_vec_env
 from baselines.evaluation import paper_reward, random_act, team_returns
 from baselines.report import claims, curves_png, table1, table2
@@ -61,6 +61,8 @@ class Tier:
         dropout_cells: ``(task, N)`` pairs of the dropout study (Tracklets+GCN).
         drop_rates: drop rates besides 0 (the 0 % runs are Table I's).
         ppo: PPO hyperparameters (the same for every representation).
+        references: also run the reference pairs (``baselines.config.REFERENCES``, e.g.
+            State+MLP on the ground-truth vectors) on every Table I cell and seed.
     """
 
     name: str
@@ -72,6 +74,7 @@ class Tier:
     dropout_cells: tuple[tuple[str, int], ...]
     drop_rates: tuple[float, ...] = (0.1, 0.2, 0.4)
     ppo: PPOConfig = field(default_factory=PPOConfig)
+    references: bool = True
 
 
 N3 = (("navigation", 3), ("prey_predator", 3), ("push", 3))
@@ -120,6 +123,11 @@ def plan(tier: Tier, out: Path) -> list[TrainArgs]:
         for rate in tier.drop_rates:
             for seed in tier.seeds:
                 runs.append(_args(tier, out, task, n, "tracklets", "gcn", seed, rate))
+    if tier.references:
+        for rep, arch in REFERENCES:
+            for task, n in tier.cells:
+                for seed in tier.seeds:
+                    runs.append(_args(tier, out, task, n, rep, arch, seed, 0.0))
     return runs
 
 

@@ -38,7 +38,7 @@ from baselines.checkpoints import (
     load_state,
     save_checkpoint,
 )
-from baselines.config import PPOConfig, TrainArgs, check_args, from_dict, to_dict
+from baselines.config import REPRS, PPOConfig, TrainArgs, check_args, from_dict, to_dict
 from baselines.envs import EPISODE_STEPS, TASKS, make_vmpe_vec_env
 from baselines.evaluation import final_metric, model_act, summarize, team_returns
 from baselines.policies import make_model
@@ -279,7 +279,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--task", choices=tuple(TASKS), default=d.task)
     p.add_argument("--agents", type=int, default=d.agents, help="team size N")
-    p.add_argument("--repr", choices=("pixels", "segmentation", "tracklets"), default=d.repr)
+    p.add_argument(
+        "--repr",
+        choices=REPRS,
+        default=d.repr,
+        help="observation; state = ground-truth vectors (a reference, not visual)",
+    )
     p.add_argument("--arch", choices=("cnn", "mlp", "gcn"), default=d.arch)
     p.add_argument("--timesteps", type=int, default=d.timesteps, help="budget in agent-steps")
     p.add_argument("--seed", type=int, default=d.seed)

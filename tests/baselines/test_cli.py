@@ -60,6 +60,21 @@ def test_evaluate_cli_mismatch_and_corrupt(tmp_path: Path, trained_run: Path) ->
     assert "not a stable-baselines3 checkpoint" in corrupt.stderr
 
 
+def test_train_and_evaluate_the_state_reference(tmp_path: Path) -> None:
+    out = tmp_path / "state"
+    train = run_cli(
+        "baselines.train",
+        *("--repr", "state", "--arch", "mlp", "--timesteps", "150", "--evaluations", "1"),
+        *("--eval-episodes", "2", "--out", str(out), *TINY_CLI),
+    )
+    assert train.returncode == 0, train.stderr
+    assert "State+MLP on navigation" in train.stdout
+    gif = tmp_path / "state.gif"
+    ev = run_cli("baselines.evaluate", str(out), "--episodes", "2", "--gif", str(gif))
+    assert ev.returncode == 0, ev.stderr
+    assert gif.stat().st_size > 0
+
+
 def test_train_cli_refuses_pixels_with_gcn(tmp_path: Path) -> None:
     p = run_cli("baselines.train", "--repr", "pixels", "--arch", "gcn", "--out", str(tmp_path))
     assert p.returncode == 2
@@ -76,7 +91,8 @@ def test_reproduce_smoke_tier(tmp_path: Path) -> None:
     assert "train agent-steps/s" in text
     assert (out / "curves.png").stat().st_size > 0
     summary = json.loads((out / "summary.json").read_text())
-    assert len(summary["runs"]) == 5
+    assert len(summary["runs"]) == 6  # 4 baselines, 1 dropout run, the State+MLP reference
+    assert "| State (reference) | MLP |" in text
     assert "| Random policy | — |" in text
     assert "Tracklets+GCN beats the random policy by more than the seed spread" in text
     (reference,) = summary["random_policy"]

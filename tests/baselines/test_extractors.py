@@ -11,6 +11,7 @@ from baselines.extractors import (
     GCNExtractor,
     SmallCNN,
     TrackletMLPExtractor,
+    VectorMLPExtractor,
     complete_adjacency,
 )
 
@@ -40,6 +41,15 @@ def test_tracklet_extractor_shapes(cls: type) -> None:
     out = ext(random_obs(torch.Generator().manual_seed(0), torch.float32))
     assert ext.features_dim == 16
     assert out.shape == (BATCH, 16)
+
+
+def test_vector_mlp_is_the_tracklet_mlp_on_a_flat_vector() -> None:
+    ext = VectorMLPExtractor(spaces.Box(-np.inf, np.inf, (18,), np.float32), hidden=(32, 16))
+    assert ext(torch.rand(5, 18)).shape == (5, 16) and ext.features_dim == 16
+    tracklet = TrackletMLPExtractor(tracklet_space(), hidden=(32, 16))
+    assert [type(m) for m in ext.mlp] == [type(m) for m in tracklet.mlp]
+    with pytest.raises(TypeError, match="flat Box"):
+        VectorMLPExtractor(tracklet_space())
 
 
 def test_cnn_shapes() -> None:

@@ -63,6 +63,8 @@ def test_resume_with_other_arguments_is_refused(tmp_path: Path) -> None:
         ({"repr": "tracklets", "arch": "cnn"}, "Allowed pairs"),
         ({"repr": "segmentation", "arch": "cnn", "drop_rate": 0.1}, "only --repr tracklets"),
         ({"task": "prey_predator", "agents": 4}, "multiple of 3"),
+        ({"repr": "state", "arch": "gcn"}, "state vectors to the MLP"),
+        ({"repr": "state", "arch": "mlp", "drop_rate": 0.2}, "only --repr tracklets"),
     ],
 )
 def test_incompatible_choices(tmp_path: Path, changes: dict, message: str) -> None:
