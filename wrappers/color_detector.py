@@ -178,22 +178,23 @@ class ColorDetector:
             idx = np.arange(height * width)
             y, x = np.divmod(idx, width)
         else:
-            # Most pixels are background: keep the others only, as (x, y) points.
+            # Most pixels are background: keep the others only, as (x, y) points. (Array methods
+            # such as ``take`` here skip numpy's Python-level dispatch: this runs every frame.)
             points = cv2.findNonZero(cv2.bitwise_not(cv2.inRange(image, self._bg_lo, self._bg_hi)))
             if points is None:
                 return self._none, self._none, self._none, self._none_cls
             points = points.reshape(-1, 2)  # (N, 1, 2) in some OpenCV versions
             x, y = points[:, 0], points[:, 1]
             idx = y * image.shape[1] + x
-        px = np.take(image.reshape(-1, 3), idx, axis=0)
+        px = image.reshape(-1, 3).take(idx, axis=0)
         if self._keys is not None:
             cls = self._lookup_keys(px)
             keep = cls > 0
             return idx[keep], x[keep], y[keep], cls[keep]
         tables = self._channel_bits
-        bits = np.take(tables[0], px[:, 0])
-        bits &= np.take(tables[1], px[:, 1])
-        bits &= np.take(tables[2], px[:, 2])
+        bits = tables[0].take(px[:, 0])
+        bits &= tables[1].take(px[:, 1])
+        bits &= tables[2].take(px[:, 2])
         # Tolerance boxes are disjoint (checked at construction), so at most one bit is set.
         cls = self._bits_to_class(bits)
         keep = cls > 0
@@ -212,7 +213,7 @@ class ColorDetector:
     def _bits_to_class(self, bits: np.ndarray) -> np.ndarray:
         """Class id of each single-bit role mask, 0 for no bit."""
         if self._bit_lut is not None:
-            return np.take(self._bit_lut, bits)
+            return self._bit_lut.take(bits)
         # The exponent frexp gives for 2**k is k + 1.
         return np.frexp(bits.astype(np.float64))[1].astype(np.uint8)
 
@@ -258,11 +259,11 @@ class ColorDetector:
         if self._has_single:
             # Single-object roles skip the connected components (class 0 there) and keep their
             # class id as label; the other roles' components are numbered after them.
-            in_cc = np.take(self._cc_class, cls)
+            in_cc = self._cc_class.take(cls)
             n = len(self.roles) + 1
             if in_cc.any():
                 cc, m = self._components(idx, x, y, in_cc, image.shape[:2])
-                comp = cc + np.take(self._label_base, cls)
+                comp = cc + self._label_base.take(cls)
                 n += m
             else:
                 comp = cls
@@ -320,7 +321,7 @@ class ColorDetector:
         # second, per-role pass. OpenCV labels 8-bit images: wider class ids go in as a mask.
         binary = labels if labels.dtype == np.uint8 else (labels > 0).view(np.uint8)
         n, components = cv2.connectedComponents(binary, connectivity=self.connectivity)
-        comp = np.take(components.reshape(-1), idx)
+        comp = components.reshape(-1).take(idx)
         if self._n_multi < 2:
             return comp, n
         stride = len(self.roles) + 1

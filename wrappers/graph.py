@@ -99,7 +99,7 @@ class TrackletGraphs:
         body[:, self._geo : self._geo + 6] = state.xy @ self._affine_for(height, width)
         body[:, self._geo : self._geo + 6] += self._offset
         body[:, self._geo + 6] = state.seen
-        if not state.born.all():
+        if not state.all_born:
             body[~state.born] = 0.0
 
     def _affine_for(self, height: int, width: int) -> np.ndarray:
@@ -115,14 +115,14 @@ class TrackletGraphs:
         self._rows = np.zeros((len(state) + 1, self.history, self.frame_size), dtype=np.float32)
         self._fill(self._rows[:, 0], state, height, width)
         self._rows[:, 1:] = self._rows[:, :1]
-        self._gaps = 0 if state.born.all() else self.history
+        self._gaps = 0 if state.all_born else self.history
 
     def push(self, state: TrackState, height: int, width: int) -> None:
         """Append a frame (the tracks must be the ones of this episode)."""
         assert self._rows is not None, "reset() first"
         self._rows[:, 1:] = self._rows[:, :-1]
         self._fill(self._rows[:, 0], state, height, width)
-        self._gaps = max(self._gaps - 1, 0) if state.born.all() else self.history
+        self._gaps = max(self._gaps - 1, 0) if state.all_born else self.history
 
     def build(
         self, state: TrackState, ego: np.ndarray, height: int, width: int
@@ -144,7 +144,7 @@ class TrackletGraphs:
         t, a, k1 = len(state), ego.shape[0], self.k + 1
         known = ego >= 0
         everyone = bool(known.all())
-        all_born = bool(state.born.all())
+        all_born = state.all_born
         if everyone:
             origin = state.xy[ego]
         else:

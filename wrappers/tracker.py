@@ -45,6 +45,7 @@ class TrackState:
             track is matched twice in a row); used only by ``motion="constant_velocity"``.
         frame: frames seen since the tracks were created (0 on the first).
         role_names: the role vocabulary of the detections.
+        every_born: ``born.all()`` if the maker knew it, else ``None``; read :attr:`all_born`.
     """
 
     xy: np.ndarray
@@ -56,9 +57,16 @@ class TrackState:
     velocity: np.ndarray
     frame: int
     role_names: tuple[str, ...]
+    every_born: bool | None = None
 
     def __len__(self) -> int:
         return int(self.role.shape[0])
+
+    @property
+    def all_born(self) -> bool:
+        """Whether every track is born (known at no cost after a tracking step)."""
+        flag = self.every_born
+        return bool(self.born.all()) if flag is None else flag
 
 
 def role_cost_matrix(role_distance: float | np.ndarray, n_roles: int) -> np.ndarray:
@@ -101,6 +109,7 @@ def init_tracks(detections: Detections, n_tracks: int | None = None) -> TrackSta
         np.zeros((t, 2)),
         0,
         detections.role_names,
+        used == t,
     )
 
 
@@ -138,7 +147,7 @@ def update_tracks(
         diff = origin[:, None, :] - detections.xy[None, :, :]
         block = np.einsum("tmk,tmk->tm", diff, diff)
         block += role_cost[state.role[:, None], detections.roles]
-        if not state.born.all():
+        if not state.all_born:
             unborn = np.flatnonzero(~state.born)
             base = role_cost.max() if birth_cost is None else birth_cost
             # A tiny rising cost, so that the earliest unborn track is born first.
@@ -160,6 +169,7 @@ def update_tracks(
     if hit.all():
         xy, role = detections.xy[match], detections.roles[match]
         missed, detection, born = np.zeros(t, np.int64), match, hit
+        every_born = True
         if motion == "constant_velocity":
             again = state.seen
             velocity[again] = xy[again] - state.xy[again]
@@ -173,12 +183,22 @@ def update_tracks(
         missed = np.where(hit, 0, state.missed + 1)
         detection = np.where(hit, match, -1)
         born = state.born | hit
+        every_born = bool(born.all())
         if motion == "constant_velocity":
             again = hit & state.seen
             velocity[again] = xy[again] - state.xy[again]
             velocity[hit & ~state.seen] = 0.0
     return TrackState(
-        xy, role, hit, born, missed, detection, velocity, state.frame + 1, state.role_names
+        xy,
+        role,
+        hit,
+        born,
+        missed,
+        detection,
+        velocity,
+        state.frame + 1,
+        state.role_names,
+        every_born,
     )
 
 

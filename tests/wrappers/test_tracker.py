@@ -11,6 +11,7 @@ from wrappers import (
     DEFAULT_ROLE_COST,
     Detections,
     Tracker,
+    TrackState,
     init_tracks,
     role_cost_matrix,
     update_tracks,
@@ -149,6 +150,16 @@ def test_n_tracks_gives_unborn_tracks_that_are_born_by_new_objects() -> None:
     # More detections than n_tracks: the first ones fill the tracks, the rest are dropped.
     state = Tracker(n_tracks=1).update(dets([[1, 1], [2, 2]]))
     assert len(state) == 1 and state.xy[0].tolist() == [1, 1]
+
+
+def test_all_born_is_the_born_flags_all_along() -> None:
+    tracker = Tracker(n_tracks=3)
+    frames = [[[10, 10]], [[60, 60], [11, 10]], [], [[12, 10], [61, 60], [30, 70]], [[13, 10]]]
+    for xy in frames:
+        state = tracker.update(dets(xy))
+        assert state.all_born == bool(state.born.all()), xy
+    assert state.all_born
+    assert TrackState(*[getattr(state, f) for f in TrackState.__slots__[:-1]]).all_born
 
 
 def test_update_is_pure_and_state_is_shareable() -> None:
