@@ -9,7 +9,8 @@ from typing import Any, ClassVar
 import numpy as np
 from gymnasium import spaces
 from pettingzoo import AECEnv, ParallelEnv
-from pettingzoo.utils.conversions import parallel_to_aec
+from pettingzoo.utils.conversions import parallel_to_aec_wrapper
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 from vmpe.actions import NUM_ACTIONS, check_continuous, check_discrete, check_each_shape, gather
 from vmpe.core import OBS_TYPES, BatchedCore
@@ -176,14 +177,7 @@ class VmpeParallelEnv(ParallelEnv):
                 f"{who}: the episode is over (or reset() was never called); "
                 "call reset() to start a new one"
             )
-        values = gather(actions, self.agents, who)
-        check_each_shape(
-            values, self.agents, (NUM_ACTIONS,) if self.continuous_actions else (), who
-        )
-        if self.continuous_actions:
-            arr = check_continuous(values, (len(values), NUM_ACTIONS), who)
-        else:
-            arr = check_discrete(values, (len(values),), who)
+        arr = self.check_actions(gather(actions, self.agents, who), self.agents)
         reward = float(
             self.core.step(self.core.action_force(arr[None], self.continuous_actions))[0]
         )
@@ -198,6 +192,14 @@ class VmpeParallelEnv(ParallelEnv):
         if self.render_mode == "human":
             self.render()
         return observations, rewards, terminations, truncations, infos
+
+    def check_actions(self, values: list[Any], agents: list[str]) -> np.ndarray:
+        """The actions ``values`` of ``agents`` as an array, or a ``ValueError`` saying why."""
+        who = f"{self.metadata['name']}.step"
+        check_each_shape(values, agents, (NUM_ACTIONS,) if self.continuous_actions else (), who)
+        if self.continuous_actions:
+            return check_continuous(values, (len(values), NUM_ACTIONS), who)
+        return check_discrete(values, (len(values),), who)
 
     def _observe(self) -> tuple[dict[str, Any], dict[str, Any]]:
         if self.obs_type == "rgb":
@@ -249,14 +251,27 @@ class VmpeParallelEnv(ParallelEnv):
         return state
 
 
+class VmpeAECWrapper(parallel_to_aec_wrapper):
+    """PettingZoo's ``parallel_to_aec`` wrapper that checks each agent's action at its own
+    ``step``: a bad action raises at once and is not stored, so the same agent can retry (the
+    plain wrapper stores it and fails at the cycle's end, on every retry)."""
+
+    def step(self, action: Any) -> None:
+        agent = self.agent_selection
+        if not (self.terminations.get(agent) or self.truncations.get(agent)):
+            self.env.check_actions([action], [agent])
+        super().step(action)
+
+
 def make_env_functions(
     raw_env: type[VmpeParallelEnv],
 ) -> tuple[Callable[..., AECEnv], Callable[..., ParallelEnv]]:
     """The ``env`` (AEC) and ``parallel_env`` constructors of a task module."""
 
     def env(**kwargs: Any) -> AECEnv:
-        """The task as a PettingZoo AEC env (the parallel env through ``parallel_to_aec``)."""
-        return parallel_to_aec(raw_env(**kwargs))
+        """The task as a PettingZoo AEC env (the parallel env through ``parallel_to_aec``'s
+        wrapper, with each action checked at its agent's ``step``)."""
+        return OrderEnforcingWrapper(VmpeAECWrapper(raw_env(**kwargs)))
 
     def parallel_env(**kwargs: Any) -> ParallelEnv:
         """The task as a PettingZoo ``ParallelEnv``."""

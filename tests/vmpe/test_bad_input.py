@@ -203,6 +203,26 @@ def test_aec_bad_action_then_valid_action(task: str) -> None:
     assert np.array_equal(env.observe("agent_0"), twin.observe("agent_0"))
 
 
+@pytest.mark.parametrize("continuous", [False, True])
+@pytest.mark.parametrize("task", TASKS)
+def test_aec_bad_action_of_any_agent_raises_at_once_and_a_retry_works(
+    task: str, continuous: bool
+) -> None:
+    env, twin = (MODULES[task].env(continuous_actions=continuous) for _ in range(2))
+    good = np.full(5, 0.5, np.float32) if continuous else 1
+    bad = np.full(5, 2.0, np.float32) if continuous else 9
+    for e in (env, twin):
+        e.reset(seed=4)
+    with pytest.raises(ValueError, match=r"0\.\.4|\[0, 1\]"):
+        env.step(bad)  # the first agent of the cycle
+    assert env.agent_selection == "agent_0"
+    for _ in range(2 * len(env.agents)):
+        env.step(good)
+        twin.step(good)
+    assert env.agent_selection == twin.agent_selection
+    assert np.array_equal(env.observe("agent_0"), twin.observe("agent_0"))
+
+
 @pytest.mark.parametrize("task", TASKS)
 def test_unknown_argument_names_the_env_and_the_allowed_ones(task: str) -> None:
     with pytest.raises(TypeError, match=rf"{task}: unknown argument\(s\) \['foo'\].*max_cycles"):
