@@ -13,17 +13,11 @@ and ``summary.json`` into ``--out``; every run has its own directory under ``--o
 Finished runs are skipped when the command is repeated, so an interrupted study resumes.
 Every representation gets the same agent-step budget and the same PPO hyperparameters.
 
-Sizing of the cpu tier (2 cores, torch 1 thread per process, two runs at a time). Training
-throughput measured on navigation N=3 with ``python -m baselines.train --task navigation
---agents 3 --repr R --arch A --timesteps 24000 --evaluations 2 --eval-episodes 20
---no-progress`` (one run alone on the machine, agent-steps/s excluding evaluation):
-
-    None+CNN ~490, Segmentation+CNN ~780, Tracklets+MLP ~4,800, Tracklets+GCN ~2,900.
-
-Per seed and budget T: 3 tasks x (T/490 + T/780 + T/4800 + T/2900) + 3 dropout runs x T/2900
-= T x 0.0127 s; 3 seeds: T x 0.038 s on one core, ~T x 0.021 s with two runs in parallel
-(about 1.8x on 2 cores). T = 300,000 agent-steps (4,000 episodes of N=3; the paper: 60,000)
-gives ~6,400 s of training plus ~5 % of evaluation: about 1 h 55 min.
+Sizing of the cpu tier (2 cores, torch 1 thread per process, two runs at a time): its last full
+run (docs/results/cpu_tier, 2026-12-12) trained at these agent-steps/s per run, two runs sharing
+the machine: None+CNN ~530, Segmentation+CNN ~600, Tracklets+MLP ~5,800, Tracklets+GCN ~2,900,
+State+MLP ~12,700. At T = 300,000 agent-steps per run (4,000 episodes of N=3; the paper: 60,000)
+the 54 runs took 107 min, the 18 CNN runs most of it.
 """
 
 from __future__ import annotations
