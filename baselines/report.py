@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from baselines.config import BASELINES, PAIRS, REFERENCES
+from baselines.config import PAIRS
 from baselines.paper import TABLE1, TABLE1_COLUMNS, TABLE2, TASK_TITLES
 
 Key = tuple[str, int]
@@ -49,29 +49,21 @@ def table1(results: list[dict[str, Any]], reference: Reference | None = None) ->
         head.append(f"{TASK_TITLES[task].removeprefix('Visual ')} N={n}: ours / paper")
     head.append("train agent-steps/s (ours)")
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for (rep, arch), name in BASELINES.items():
-        cells = [{"pixels": "None"}.get(rep, rep.capitalize()), arch.upper()]
+    for (rep, arch), name in PAIRS.items():
+        paper_row = TABLE1.get(name)  # None for the references, which the paper does not have
+        runs_by_cell = [groups.get((name, task, n, 0.0), []) for task, n in TABLE1_COLUMNS]
+        if paper_row is None and not any(runs_by_cell):
+            continue
+        label = {"pixels": "None"}.get(rep, rep.capitalize())
+        cells = [label if paper_row else f"{label} (reference)", arch.upper()]
         speeds = []
-        for task, n in TABLE1_COLUMNS:
-            runs = groups.get((name, task, n, 0.0), [])
-            paper = _fmt(*TABLE1[name][(task, n)])
-            if runs:
-                cells.append(f"**{_fmt(*seed_stats(runs))}** / {paper}")
-                speeds += [r["agent_steps_per_s"] for r in runs]
-            else:
-                cells.append(f"— / {paper}")
+        for (task, n), runs in zip(TABLE1_COLUMNS, runs_by_cell, strict=True):
+            paper = _fmt(*paper_row[(task, n)]) if paper_row else "—"
+            ours = _fmt(*seed_stats(runs)) if runs else "—"
+            cells.append(f"**{ours}** / {paper}" if runs and paper_row else f"{ours} / {paper}")
+            speeds += [r["agent_steps_per_s"] for r in runs]
         cells.append(f"{np.mean(speeds):,.0f}" if speeds else "—")
         lines.append("| " + " | ".join(cells) + " |")
-    for (rep, arch), name in REFERENCES.items():
-        runs_by_cell = [groups.get((name, task, n, 0.0), []) for task, n in TABLE1_COLUMNS]
-        if not any(runs_by_cell):
-            continue
-        cells = [f"{rep.capitalize()} (reference)", arch.upper()]
-        speeds = []
-        for runs in runs_by_cell:
-            cells.append(f"{_fmt(*seed_stats(runs))} / —" if runs else "— / —")
-            speeds += [r["agent_steps_per_s"] for r in runs]
-        lines.append("| " + " | ".join([*cells, f"{np.mean(speeds):,.0f}"]) + " |")
     if reference:
         cells = ["Random policy", "—"]
         for task, n in TABLE1_COLUMNS:

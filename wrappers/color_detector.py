@@ -223,9 +223,13 @@ class ColorDetector:
         ``uint8``, or ``uint16`` for palettes of 256 roles or more (``class_dtype``).
         """
         idx, _, _, cls = self._classify_sparse(image)
-        labels = np.zeros(image.shape[0] * image.shape[1], dtype=self.class_dtype)
+        return self._label_image(idx, cls, image.shape[:2])
+
+    def _label_image(self, idx: np.ndarray, cls: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+        """``(H, W)`` class ids: ``cls`` at flat indices ``idx``, 0 elsewhere."""
+        labels = np.zeros(shape[0] * shape[1], dtype=self.class_dtype)
         labels[idx] = cls
-        return labels.reshape(image.shape[:2])
+        return labels.reshape(shape)
 
     def __call__(self, image: np.ndarray) -> Detections:
         """Detect the objects in an ``(H, W, 3)`` uint8 RGB image."""
@@ -314,9 +318,7 @@ class ColorDetector:
 
         Pixels of class 0 are left out (label 0).
         """
-        labels = np.zeros(shape[0] * shape[1], dtype=self.class_dtype)
-        labels[idx] = cls
-        labels = labels.reshape(shape)
+        labels = self._label_image(idx, cls, shape)
         # One pass over all roles' pixels at once; only blobs where two roles touch need a
         # second, per-role pass. OpenCV labels 8-bit images: wider class ids go in as a mask.
         binary = labels if labels.dtype == np.uint8 else (labels > 0).view(np.uint8)

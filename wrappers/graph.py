@@ -30,6 +30,8 @@ from wrappers.tracker import TrackState
 
 SELF, TEAMMATE = "self", "teammate"
 GEOMETRY = ("x", "y", "d_left", "d_right", "d_top", "d_bottom", "seen", "dx", "dy")
+# Columns within GEOMETRY: x, y and the four edge distances come from one affine map.
+_LEFT, _RIGHT, _SEEN, _DX = (GEOMETRY.index(n) for n in ("d_left", "d_right", "seen", "dx"))
 
 
 class TrackletGraphs:
@@ -68,8 +70,6 @@ class TrackletGraphs:
         self._affine_size = (0, 0)
         self._affine_scaled = self._affine
         self._rows: np.ndarray | None = None
-        # Pushes until no history frame can be a missing one (a track born within the window).
-        self._gaps = 0
         self._rows_cache = np.arange(0)
         self._ones_cache = np.ones((0, 0), dtype=np.float32)
 
@@ -83,7 +83,7 @@ class TrackletGraphs:
         low = np.zeros(self.frame_size, dtype=np.float32)
         c = len(self.categories)
         low[c : c + 2] = -1.0
-        low[c + 7 : c + 9] = -1.0
+        low[c + _DX : c + _DX + 2] = -1.0
         high = np.ones(self.frame_size, dtype=np.float32)
         return np.tile(low, self.history), np.tile(high, self.history)
 
@@ -96,9 +96,9 @@ class TrackletGraphs:
         """
         body = rows[: len(state)]
         body[:, : self._geo] = self._template[state.role]
-        body[:, self._geo : self._geo + 6] = state.xy @ self._affine_for(height, width)
-        body[:, self._geo : self._geo + 6] += self._offset
-        body[:, self._geo + 6] = state.seen
+        body[:, self._geo : self._geo + _SEEN] = state.xy @ self._affine_for(height, width)
+        body[:, self._geo : self._geo + _SEEN] += self._offset
+        body[:, self._geo + _SEEN] = state.seen
         if not state.all_born:
             body[~state.born] = 0.0
 
@@ -115,14 +115,12 @@ class TrackletGraphs:
         self._rows = np.zeros((len(state) + 1, self.history, self.frame_size), dtype=np.float32)
         self._fill(self._rows[:, 0], state, height, width)
         self._rows[:, 1:] = self._rows[:, :1]
-        self._gaps = 0 if state.all_born else self.history
 
     def push(self, state: TrackState, height: int, width: int) -> None:
         """Append a frame (the tracks must be the ones of this episode)."""
         assert self._rows is not None, "reset() first"
         self._rows[:, 1:] = self._rows[:, :-1]
         self._fill(self._rows[:, 0], state, height, width)
-        self._gaps = max(self._gaps - 1, 0) if state.all_born else self.history
 
     def build(
         self, state: TrackState, ego: np.ndarray, height: int, width: int
@@ -166,7 +164,7 @@ class TrackletGraphs:
             nodes = self._rows[order]  # (A, K + 1, history, F)
             nodes[:, 0, :, 1] = 0.0
             nodes[:, 1:, :, 0] = 0.0
-            self._offsets(nodes, complete=self._gaps == 0)
+            self._offsets(nodes)
             return nodes.reshape(a, k1, self.node_size), self._ones(a, k1), order
         index = np.full((a, k1), t, dtype=np.int64)
         index[:, : order.shape[1]] = order
@@ -180,27 +178,21 @@ class TrackletGraphs:
         own = (index == ego[:, None])[:, :, None]
         nodes[..., 0] *= own
         nodes[..., 1] *= ~own
-        self._offsets(nodes, complete=False)
+        self._offsets(nodes)
         return (
             nodes.reshape(a, k1, self.node_size),
             valid.astype(np.float32),
             np.where(valid, index, -1),
         )
 
-    def _offsets(self, nodes: np.ndarray, complete: bool) -> None:
-        """Fill ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)`` from node 0 (own or padding).
-
-        ``complete``: every frame of every node exists (no padding, no frame before a birth).
-        """
+    def _offsets(self, nodes: np.ndarray) -> None:
+        """Fill ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)`` from node 0 (own or padding)."""
         g = self._geo
         xy = nodes[..., g : g + 2]
-        if complete:
-            np.multiply(xy - xy[:, :1], 0.5, out=nodes[..., g + 7 : g + 9])
-            return
         # d_left + d_right is 1 in a frame that exists and 0 in a zero (missing) frame.
-        present = nodes[..., g + 2] + nodes[..., g + 3]
+        present = nodes[..., g + _LEFT] + nodes[..., g + _RIGHT]
         both = (present * present[:, :1])[..., None]
-        nodes[..., g + 7 : g + 9] = (xy - xy[:, :1]) * (0.5 * both)
+        nodes[..., g + _DX : g + _DX + 2] = (xy - xy[:, :1]) * (0.5 * both)
 
     def _ones(self, a: int, k1: int) -> np.ndarray:
         """A fresh all-ones mask (copied from a cached one: cheaper than allocating)."""

@@ -61,9 +61,8 @@ def check_separated(who: str, colours: Mapping[str, RGB], tolerance: int) -> Non
 def env_palette(who: str, env: object, hint: str) -> Mapping[str, object]:
     """The palette an env offers as ``env.unwrapped.palette``; a ``ValueError`` ending in
     ``hint`` (what to pass instead) when it has none."""
-    palette = getattr(getattr(env, "unwrapped", env), "palette", None)
+    inner = getattr(env, "unwrapped", env)
+    palette = getattr(inner, "palette", None)
     if palette is None:
-        raise ValueError(
-            f"{who}: {type(getattr(env, 'unwrapped', env)).__name__} has no .palette{hint}"
-        )
+        raise ValueError(f"{who}: {type(inner).__name__} has no .palette{hint}")
     return palette

@@ -45,7 +45,6 @@ class TrackState:
             track is matched twice in a row); used only by ``motion="constant_velocity"``.
         frame: frames seen since the tracks were created (0 on the first).
         role_names: the role vocabulary of the detections.
-        every_born: ``born.all()`` if the maker knew it, else ``None``; read :attr:`all_born`.
     """
 
     xy: np.ndarray
@@ -57,16 +56,14 @@ class TrackState:
     velocity: np.ndarray
     frame: int
     role_names: tuple[str, ...]
-    every_born: bool | None = None
 
     def __len__(self) -> int:
         return int(self.role.shape[0])
 
     @property
     def all_born(self) -> bool:
-        """Whether every track is born (known at no cost after a tracking step)."""
-        flag = self.every_born
-        return bool(self.born.all()) if flag is None else flag
+        """Whether every track is born."""
+        return bool(self.born.all())
 
 
 def role_cost_matrix(role_distance: float | np.ndarray, n_roles: int) -> np.ndarray:
@@ -109,7 +106,6 @@ def init_tracks(detections: Detections, n_tracks: int | None = None) -> TrackSta
         np.zeros((t, 2)),
         0,
         detections.role_names,
-        used == t,
     )
 
 
@@ -169,7 +165,6 @@ def update_tracks(
     if hit.all():
         xy, role = detections.xy[match], detections.roles[match]
         missed, detection, born = np.zeros(t, np.int64), match, hit
-        every_born = True
         if motion == "constant_velocity":
             again = state.seen
             velocity[again] = xy[again] - state.xy[again]
@@ -183,22 +178,12 @@ def update_tracks(
         missed = np.where(hit, 0, state.missed + 1)
         detection = np.where(hit, match, -1)
         born = state.born | hit
-        every_born = bool(born.all())
         if motion == "constant_velocity":
             again = hit & state.seen
             velocity[again] = xy[again] - state.xy[again]
             velocity[hit & ~state.seen] = 0.0
     return TrackState(
-        xy,
-        role,
-        hit,
-        born,
-        missed,
-        detection,
-        velocity,
-        state.frame + 1,
-        state.role_names,
-        every_born,
+        xy, role, hit, born, missed, detection, velocity, state.frame + 1, state.role_names
     )
 
 

@@ -159,7 +159,7 @@ def test_all_born_is_the_born_flags_all_along() -> None:
         state = tracker.update(dets(xy))
         assert state.all_born == bool(state.born.all()), xy
     assert state.all_born
-    assert TrackState(*[getattr(state, f) for f in TrackState.__slots__[:-1]]).all_born
+    assert TrackState(*[getattr(state, f) for f in TrackState.__slots__]).all_born
 
 
 def test_update_is_pure_and_state_is_shareable() -> None:
