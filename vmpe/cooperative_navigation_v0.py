@@ -96,9 +96,12 @@ class NavigationScenario(Scenario):
         for i in range(n):
             for _ in range(_MAX_TRIES):
                 candidate = rng.uniform(-r, r, 2)
-                if i == 0 or np.min(np.linalg.norm(landmarks[:i] - candidate, axis=1)) >= (
-                    LANDMARK_SEPARATION
-                ):
+                if i == 0:
+                    break
+                # np.linalg.norm's own sums, without its dispatch (this runs on every reset).
+                gap = landmarks[:i] - candidate
+                gap *= gap
+                if np.sqrt((gap[:, 0] + gap[:, 1]).min()) >= LANDMARK_SEPARATION:
                     break
             landmarks[i] = candidate
         return np.concatenate([agents, landmarks])

@@ -93,7 +93,9 @@ class DiscRenderer:
         """Draw ``centres_px`` (``(batch, entities, 2)``) into ``out`` (``(batch, H, W, C)``)."""
         out[:] = self._background
         fixed = np.rint(centres_px * _SCALE)
-        np.clip(fixed, -_COORD_LIMIT, _COORD_LIMIT, out=fixed)
+        # Two ufuncs cost a fraction of np.clip's dispatch on arrays this small.
+        np.minimum(fixed, _COORD_LIMIT, out=fixed)
+        np.maximum(fixed, -_COORD_LIMIT, out=fixed)
         radii, inks, order = self._radii, self._inks, self.order
         for b, centres in enumerate(fixed.astype(np.int64).tolist()):
             image = out[b]

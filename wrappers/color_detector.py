@@ -13,6 +13,10 @@ from wrappers.palette import RGB, check_color, check_palette, check_separated
 
 _MAX_BIT_ROLES = 63  # role bits live in one uint64 per pixel; bit 63 is never used
 
+SINGLE_THREAD_PIXELS = 1 << 16
+"""Images of up to this many pixels are labelled on one OpenCV thread: see
+``connected_components``."""
+
 SPLIT_AREA_RATIO = 1.3
 """A ``split_area`` role's blob is split above this many single-object areas. The pixel count of
 one small disc varies by up to about 20% above its median with the sub-pixel centre (vmpe's
@@ -322,7 +326,7 @@ class ColorDetector:
         # One pass over all roles' pixels at once; only blobs where two roles touch need a
         # second, per-role pass. OpenCV labels 8-bit images: wider class ids go in as a mask.
         binary = labels if labels.dtype == np.uint8 else (labels > 0).view(np.uint8)
-        n, components = cv2.connectedComponents(binary, connectivity=self.connectivity)
+        n, components = connected_components(binary, self.connectivity)
         comp = components.reshape(-1).take(idx)
         if self._n_multi < 2:
             return comp, n
@@ -340,11 +344,30 @@ class ColorDetector:
             h, w = crop.shape
             bands = np.zeros((h, roles.size, w + 1), dtype=np.uint8)
             np.equal(crop[:, None, :], roles[None, :, None], out=bands[:, :, :w].view(bool))
-            m, sub = cv2.connectedComponents(bands.reshape(h, -1), connectivity=self.connectivity)
+            m, sub = connected_components(bands.reshape(h, -1), self.connectivity)
             band = np.searchsorted(roles, inside_cls)
             comp[inside] = n + sub[ys - y0, band * (w + 1) + xs - x0]
             n += m
         return comp, n
+
+
+def connected_components(binary: np.ndarray, connectivity: int) -> tuple[int, np.ndarray]:
+    """``cv2.connectedComponents`` of a uint8 image, on one thread for small images.
+
+    OpenCV labels in parallel whenever it has more than one thread; on an image of a few
+    thousand pixels, waking its thread pool costs several times the labelling itself (in the
+    wrapped navigation env, about 47 us per frame against 14 us on one thread). The thread count
+    is lowered for this call only and restored after it (a concurrent ``cv2.setNumThreads`` in
+    another thread during the call can be undone; results never depend on it).
+    """
+    threads = cv2.getNumThreads()
+    if threads <= 1 or binary.size > SINGLE_THREAD_PIXELS:
+        return cv2.connectedComponents(binary, connectivity=connectivity)
+    cv2.setNumThreads(1)
+    try:
+        return cv2.connectedComponents(binary, connectivity=connectivity)
+    finally:
+        cv2.setNumThreads(threads)
 
 
 def typical_areas(detector: ColorDetector, images: Iterable[np.ndarray]) -> dict[str, float]:

@@ -25,6 +25,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from scipy.spatial.distance import cdist
 
 from wrappers.tracker import TrackState
 
@@ -140,17 +141,16 @@ class TrackletGraphs:
         """
         assert self._rows is not None, "reset() first"
         t, a, k1 = len(state), ego.shape[0], self.k + 1
-        known = ego >= 0
-        everyone = bool(known.all())
+        everyone = a == 0 or int(ego.min()) >= 0
         all_born = state.all_born
         if everyone:
             origin = state.xy[ego]
         else:
+            known = ego >= 0
             centre = np.array([(width - 1) / 2.0, (height - 1) / 2.0])
             origin = np.tile(centre, (a, 1))
             origin[known] = state.xy[ego[known]]
-        diff = state.xy[None, :, :] - origin[:, None, :]
-        dist = np.einsum("atk,atk->at", diff, diff)
+        dist = cdist(origin, state.xy, "sqeuclidean")
         if not all_born:
             dist[:, ~state.born] = np.inf
         # Own track first; an agent whose track is unknown gets a padding row in its place.
@@ -188,11 +188,12 @@ class TrackletGraphs:
     def _offsets(self, nodes: np.ndarray) -> None:
         """Fill ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)`` from node 0 (own or padding)."""
         g = self._geo
-        xy = nodes[..., g : g + 2]
+        xy, offset = nodes[..., g : g + 2], nodes[..., g + _DX : g + _DX + 2]
         # d_left + d_right is 1 in a frame that exists and 0 in a zero (missing) frame.
-        present = nodes[..., g + _LEFT] + nodes[..., g + _RIGHT]
-        both = (present * present[:, :1])[..., None]
-        nodes[..., g + _DX : g + _DX + 2] = (xy - xy[:, :1]) * (0.5 * both)
+        scale = nodes[..., g + _LEFT] + nodes[..., g + _RIGHT]
+        scale *= 0.5 * scale[:, :1]
+        np.subtract(xy, xy[:, :1], out=offset)
+        offset *= scale[..., None]
 
     def _ones(self, a: int, k1: int) -> np.ndarray:
         """A fresh all-ones mask (copied from a cached one: cheaper than allocating)."""

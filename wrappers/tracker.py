@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
+from scipy.spatial.distance import cdist
 
 from wrappers.detections import Detections
 
@@ -140,8 +141,7 @@ def update_tracks(
         origin = state.xy
         if motion == "constant_velocity":
             origin = origin + state.velocity * (state.missed + 1)[:, None]
-        diff = origin[:, None, :] - detections.xy[None, :, :]
-        block = np.einsum("tmk,tmk->tm", diff, diff)
+        block = cdist(origin, detections.xy, "sqeuclidean")
         block += role_cost[state.role[:, None], detections.roles]
         if not state.all_born:
             unborn = np.flatnonzero(~state.born)

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from wrappers_testing import PALETTE, draw_scene
 
 from wrappers import ColorDetector, Detections, typical_areas
+from wrappers.color_detector import connected_components
 
 AGENT, LANDMARK = PALETTE["agent_0"], PALETTE["landmark"]
 
@@ -210,3 +211,25 @@ def test_palettes_beyond_63_roles_are_read_by_exact_colour(n_roles: int) -> None
     labels = detector.classify(image)
     assert labels.dtype == (np.uint8 if n_roles < 256 else np.uint16)
     assert set(np.unique(labels).tolist()) == {0, *(int(j) + 1 for j in shown)}
+
+
+@pytest.mark.parametrize("threads", [1, 2, 4])
+def test_connected_components_matches_opencv_and_restores_the_thread_count(threads: int) -> None:
+    before = cv2.getNumThreads()
+    try:
+        cv2.setNumThreads(threads)
+        expected_threads = cv2.getNumThreads()
+        rng = np.random.default_rng(threads)
+        small = (rng.random((84, 84)) < 0.3).astype(np.uint8)
+        large = (rng.random((300, 300)) < 0.3).astype(np.uint8)  # above SINGLE_THREAD_PIXELS
+        for image in (small, large):
+            n, labels = connected_components(image, 8)
+            n_cv, labels_cv = cv2.connectedComponents(image, connectivity=8)
+            assert n == n_cv
+            np.testing.assert_array_equal(labels, labels_cv)
+            assert cv2.getNumThreads() == expected_threads
+        with pytest.raises(cv2.error):
+            connected_components(np.zeros((8, 8), np.float64), 8)  # OpenCV refuses it
+        assert cv2.getNumThreads() == expected_threads
+    finally:
+        cv2.setNumThreads(before)
