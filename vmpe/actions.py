@@ -58,12 +58,14 @@ def check_discrete(values: Any, shape: tuple[int, ...], who: str) -> np.ndarray:
                 f"{who}: discrete actions must be integers in 0..{NUM_ACTIONS - 1} "
                 f"(no-op, left, right, down, up), got {values!r}"
             )
-    if arr.size and (arr.min() < 0 or arr.max() >= NUM_ACTIONS):
+    arr = arr.astype(np.int64, copy=False)
+    # Negative actions read as huge unsigned ones: one reduction checks both bounds.
+    if arr.size and arr.view(np.uint64).max() >= NUM_ACTIONS:
         raise ValueError(
             f"{who}: discrete actions must be in 0..{NUM_ACTIONS - 1} "
             f"(no-op, left, right, down, up), got {values!r}"
         )
-    return arr.astype(np.int64, copy=False)
+    return arr
 
 
 def check_continuous(values: Any, shape: tuple[int, ...], who: str) -> np.ndarray:

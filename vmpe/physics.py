@@ -60,8 +60,8 @@ class EntitySpec:
 def pairwise_distance(pos: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Return ``delta[b, i, j] = pos[b, i] - pos[b, j]`` and its Euclidean norm."""
     delta = pos[:, :, None, :] - pos[:, None, :, :]
-    dist = np.sqrt(delta[..., 0] ** 2 + delta[..., 1] ** 2)
-    return delta, dist
+    square = delta * delta
+    return delta, np.sqrt(square[..., 0] + square[..., 1])
 
 
 def contact_forces(

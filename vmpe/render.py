@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import cv2
 import numpy as np
@@ -31,13 +32,17 @@ class Camera:
         """Pixels per world unit."""
         return min(self.height, self.width) / (2.0 * self.half_extent)
 
+    @cached_property
+    def _pixel_map(self) -> tuple[np.ndarray, np.ndarray]:
+        """Per-axis scale and offset of ``world_to_pixel`` (built once: it runs every step)."""
+        scale = self.scale
+        offset = ((self.width - 1) / 2.0, (self.height - 1) / 2.0)
+        return np.array([scale, -scale]), np.array(offset)
+
     def world_to_pixel(self, xy: np.ndarray) -> np.ndarray:
         """Map world coordinates ``(..., 2)`` to pixel coordinates ``(..., 2)``."""
-        scale = self.scale
-        return np.asarray(xy, dtype=np.float64) * (scale, -scale) + (
-            (self.width - 1) / 2.0,
-            (self.height - 1) / 2.0,
-        )
+        scale, offset = self._pixel_map
+        return np.asarray(xy, dtype=np.float64) * scale + offset
 
     def pixel_radius(self, radius: np.ndarray) -> np.ndarray:
         """Drawn radius in pixels of each entity: its true radius, but at least
@@ -55,10 +60,16 @@ class Camera:
     def visible(self, xy_px: np.ndarray, radius_px: np.ndarray) -> np.ndarray:
         """Whether any pixel of each disc is in the image: its centre is within its radius of
         the nearest pixel centre of the image (what the renderer draws)."""
-        x, y = xy_px[..., 0], xy_px[..., 1]
-        dx = np.maximum(np.maximum(-x, x - (self.width - 1)), 0.0)
-        dy = np.maximum(np.maximum(-y, y - (self.height - 1)), 0.0)
-        return dx**2 + dy**2 <= np.asarray(radius_px) ** 2
+        xy_px = np.asarray(xy_px, dtype=np.float64)
+        # Offset from the nearest pixel centre of the image: zero inside it.
+        gap = xy_px - np.minimum(np.maximum(xy_px, 0.0), self._last_pixel)
+        gap *= gap
+        radius = np.asarray(radius_px)
+        return gap[..., 0] + gap[..., 1] <= radius * radius
+
+    @cached_property
+    def _last_pixel(self) -> np.ndarray:
+        return np.array([self.width - 1.0, self.height - 1.0])
 
 
 def draw_order(radius_px: np.ndarray) -> list[int]:
