@@ -4,7 +4,8 @@ Given the tracks of frame ``t - 1`` and the detections of frame ``t``, the assig
 the sum of ``||c_track - c_detection||^2 + d(role_track, role_detection)`` (Eq. tracking of Liu
 et al., IROS 2021). The problem is unbalanced (as many tracks as objects seen so far, as many
 detections as found now); zero-cost surrogate rows or columns make it square, and
-``scipy.optimize.linear_sum_assignment`` solves it. A track matched to a detection takes its role
+``scipy.optimize.linear_sum_assignment`` solves it (unless each track's cheapest detection is a
+different one: that choice is then already optimal). A track matched to a detection takes its role
 and position; a track matched to a surrogate keeps its last role and position and is flagged as
 not seen. A detection matched to a surrogate (more detections than tracks) is dropped.
 
@@ -148,15 +149,16 @@ def update_tracks(
             base = role_cost.max() if birth_cost is None else birth_cost
             # A tiny rising cost, so that the earliest unborn track is born first.
             block[unborn] = (base + 1e-3 * np.arange(unborn.size))[:, None]
-        if t == m:
+        match = _nearest_if_distinct(block) if t <= m else None
+        if match is None:
             cost = block
-        else:
-            cost = np.zeros((max(t, m), max(t, m)))
-            cost[:t, :m] = block
+            if t != m:
+                cost = np.zeros((max(t, m), max(t, m)))
+                cost[:t, :m] = block
+            # Rows come back as 0..size-1 in order: the first t columns are the tracks' matches.
+            match = linear_sum_assignment(cost)[1][:t]
     else:
-        cost = np.zeros((max(t, m), max(t, m)))
-    # Rows come back as 0..size-1 in order, so the first t columns are the tracks' matches.
-    match = linear_sum_assignment(cost)[1][:t]
+        match = np.full(t, m, dtype=np.int64)  # nothing to match: every track to a surrogate
     hit = match < m
     if motion == "constant_velocity":
         velocity = state.velocity.copy()
@@ -185,6 +187,18 @@ def update_tracks(
     return TrackState(
         xy, role, hit, born, missed, detection, velocity, state.frame + 1, state.role_names
     )
+
+
+def _nearest_if_distinct(block: np.ndarray) -> np.ndarray | None:
+    """Each track's cheapest detection, if no two tracks share one; else ``None``.
+
+    With at least as many detections as tracks, no assignment costs less than the sum of the
+    rows' minima, so one that reaches it is optimal: the common frame needs no solver.
+    """
+    nearest = block.argmin(axis=1)
+    if np.bincount(nearest, minlength=block.shape[1]).max() <= 1:
+        return nearest
+    return None
 
 
 def _check_detections(detections: object) -> None:

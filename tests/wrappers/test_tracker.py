@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.optimize import linear_sum_assignment
 
 from wrappers import (
     DEFAULT_ROLE_COST,
@@ -220,3 +221,26 @@ def test_bad_role_matrix_and_detections_are_named() -> None:
     tracker.update(dets([[1, 1]]))
     with pytest.raises(ValueError, match="one role vocabulary"):
         tracker.update(Detections(np.zeros((1, 2)), np.zeros(1, np.int64), ("x", "y")))
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(1, 8), st.integers(0, 8), st.floats(0.5, 40.0))
+def test_every_match_is_a_minimum_cost_assignment(seed: int, t: int, m: int, spread: float) -> None:
+    """Against the solver on the padded matrix, whether or not the nearest-detection shortcut
+    applies (clustered detections make tracks share a nearest one)."""
+    rng = np.random.default_rng(seed)
+    roles = rng.integers(0, 2, t + m)
+    state = init_tracks(dets(rng.uniform(0, 84, (t, 2)), roles[:t].tolist()))
+    new = dets(rng.uniform(40, 40 + spread, (m, 2)), roles[t:].tolist())
+    role_cost = role_cost_matrix(DEFAULT_ROLE_COST, len(ROLES))
+    out = update_tracks(state, new, role_cost)
+    size = max(t, m)
+    cost = np.zeros((size, size))
+    if m:
+        d = state.xy[:, None] - new.xy[None]
+        cost[:t, :m] = (d**2).sum(axis=2) + role_cost[state.role[:, None], new.roles]
+    rows, cols = linear_sum_assignment(cost)
+    match = np.where(out.detection >= 0, out.detection, -1)
+    ours = sum(cost[i, match[i]] for i in range(t) if match[i] >= 0)
+    assert np.isclose(ours, cost[rows, cols].sum(), rtol=1e-12, atol=1e-9)
+    assert len(set(match[match >= 0].tolist())) == int((match >= 0).sum())  # one track each
