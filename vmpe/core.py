@@ -77,7 +77,7 @@ class BatchedCore:
 
     def step(self, agent_force: np.ndarray) -> np.ndarray:
         """Advance every env by one step under agent forces ``(B, N, 2)``; return team rewards."""
-        force = np.zeros_like(self.pos)
+        force = np.zeros(self.pos.shape)  # (np.zeros_like costs a Python-level dispatch)
         force[:, : self.num_agents] = agent_force
         pairwise = physics.pairwise_distance(self.pos)
         scripted = self.scenario.scripted_force(self.pos, *pairwise, self.rngs)

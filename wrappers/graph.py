@@ -158,7 +158,7 @@ class TrackletGraphs:
             dist[self._agent_rows(a), ego] = -1.0
         else:
             dist[np.flatnonzero(known), ego[known]] = -1.0
-        order = np.argsort(dist, axis=1, kind="stable")[:, :k1]
+        order = dist.argsort(axis=1, kind="stable")[:, :k1]  # the method skips a dispatch
         if everyone and all_born and order.shape[1] == k1:
             # The common case: no padding, and each agent's own track is its first node.
             nodes = self._rows[order]  # (A, K + 1, history, F)
