@@ -16,6 +16,9 @@ DAMPING = 0.25
 CONTACT_FORCE = 100.0
 CONTACT_MARGIN = 1e-3
 ACTION_SENSITIVITY = 5.0
+# Unit force of each Discrete(5) action: no-op, left, right, down, up.
+_DIRECTIONS = np.array([[0, 0], [-1, 0], [1, 0], [0, -1], [0, 1]], dtype=np.float64)
+_DIRECTIONS.flags.writeable = False
 
 
 @dataclass(frozen=True)
@@ -37,6 +40,7 @@ class EntitySpec:
     radius_sum: np.ndarray = field(init=False, repr=False)
     contact_pairs: np.ndarray = field(init=False, repr=False)
     distinct_pairs: np.ndarray = field(init=False, repr=False)
+    contact_scale: np.ndarray = field(init=False, repr=False)
     speed_limited: bool = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -51,6 +55,8 @@ class EntitySpec:
         object.__setattr__(
             self, "contact_pairs", self.collide[:, None] & self.collide[None, :] & distinct
         )
+        # The contact force's constant factor per pair (0 where a pair does not collide).
+        object.__setattr__(self, "contact_scale", CONTACT_FORCE * self.contact_pairs)
 
     @property
     def num_entities(self) -> int:
@@ -79,7 +85,7 @@ def contact_forces(
     k = CONTACT_MARGIN
     penetration = np.logaddexp(0.0, (spec.radius_sum - dist) / k) * k
     # dist == 0 gives delta == 0, so the clamp only avoids 0/0, not a real force.
-    magnitude = (CONTACT_FORCE * spec.contact_pairs) * penetration / np.maximum(dist, 1e-12)
+    magnitude = spec.contact_scale * penetration / np.maximum(dist, 1e-12)
     return (delta * magnitude[..., None]).sum(axis=2)
 
 
@@ -88,8 +94,7 @@ def discrete_to_force(actions: np.ndarray, accel: np.ndarray) -> np.ndarray:
 
     ``actions`` has shape ``(batch, agents)``; ``accel`` has shape ``(agents,)``.
     """
-    directions = np.array([[0, 0], [-1, 0], [1, 0], [0, -1], [0, 1]], dtype=np.float64)
-    return directions[actions] * accel[None, :, None]
+    return _DIRECTIONS[actions] * accel[None, :, None]
 
 
 def continuous_to_force(actions: np.ndarray, accel: np.ndarray) -> np.ndarray:
