@@ -1,0 +1,90 @@
+"""How much better than random can a team do on cooperative push in 25 steps?
+
+Run: ``.venv/bin/python scripts/push_scripted_policy.py [--episodes 100] [--agents 3]``.
+
+A hand-written policy that sees the true positions: each agent heads for the point just behind
+the ball (on the far side from the target), going around the ball when it is on the wrong side,
+and pushes towards the target once it is there. It and a uniformly random policy play the same
+episodes (``reset(seed=e)`` for ``e`` in ``0 .. episodes - 1``). Printed: the episode reward in
+the paper's convention (the team reward summed over the 25 steps and over the N agents), mean
+and std over episodes, and the ball's distance to the target at the start and at the end.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from vmpe import cooperative_push_v0
+from vmpe.cooperative_push_v0 import BALL_RADIUS
+
+# Unit direction of each Discrete(5) action: no-op, left, right, down, up.
+DIRECTIONS = np.array([[0, 0], [-1, 0], [1, 0], [0, -1], [0, 1]], dtype=np.float64)
+
+
+def pusher_actions(pos: np.ndarray, n: int, agent_radius: float) -> list[int]:
+    """Actions of the scripted pushers from world positions ``(N + 2, 2)`` (ball, target last)."""
+    ball, target = pos[n], pos[n + 1]
+    to_target = target - ball
+    heading = to_target / max(float(np.linalg.norm(to_target)), 1e-9)
+    behind = ball - heading * (BALL_RADIUS + agent_radius + 0.02)
+    actions = []
+    for agent in pos[:n]:
+        offset = agent - ball
+        along = float(offset @ heading)
+        across = offset - along * heading
+        if along < 0 and np.linalg.norm(across) < 0.5 * BALL_RADIUS:
+            want = heading  # lined up behind the ball: push
+        else:
+            want = behind - agent
+            if along > -BALL_RADIUS:  # beside or in front of the ball: go around it
+                norm = float(np.linalg.norm(across))
+                side = across / norm if norm > 1e-6 else np.array([-heading[1], heading[0]])
+                want = want + 0.3 * side
+        actions.append(int(np.argmax(DIRECTIONS @ want)) if np.linalg.norm(want) > 1e-3 else 0)
+    return actions
+
+
+def play(policy: str, episodes: int, agents: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Paper-convention episode rewards and the ball's start and end distances to the target."""
+    env = cooperative_push_v0.parallel_env(N=agents)
+    core = env.unwrapped.core
+    radius = core.scenario.agent_radius
+    rng = np.random.default_rng(0)
+    rewards, start, end = [], [], []
+    for episode in range(episodes):
+        env.reset(seed=episode)
+        start.append(np.linalg.norm(core.pos[0, agents] - core.pos[0, agents + 1]))
+        total = 0.0
+        while env.agents:
+            if policy == "scripted":
+                chosen = pusher_actions(core.pos[0], agents, radius)
+            else:
+                chosen = rng.integers(5, size=agents).tolist()
+            _, reward, *_ = env.step(dict(zip(env.agents, chosen, strict=True)))
+            total += reward[env.possible_agents[0]]
+        end.append(np.linalg.norm(core.pos[0, agents] - core.pos[0, agents + 1]))
+        rewards.append(total * agents)
+    return np.array(rewards), np.array(start), np.array(end)
+
+
+def main() -> None:
+    """Print the comparison."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--agents", type=int, default=3)
+    args = parser.parse_args()
+    print(f"cooperative_push_v0 N={args.agents}, {args.episodes} episodes (seeds 0..)")
+    print("| policy | episode reward (paper convention) | ball to target: start -> end |")
+    print("|---|---:|---:|")
+    for policy in ("scripted", "random"):
+        rewards, start, end = play(policy, args.episodes, args.agents)
+        print(
+            f"| {policy} | {rewards.mean():.1f} ± {rewards.std():.1f} "
+            f"| {start.mean():.2f} -> {end.mean():.2f} |"
+        )
+
+
+if __name__ == "__main__":
+    main()
