@@ -1,0 +1,64 @@
+"""Smoke runs of the benchmark and experiment scripts at tiny budgets: they must keep working
+and print what they measure (no timing is asserted)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run_script(path: str, *args: str) -> str:
+    """The stdout of ``python ROOT/path args...`` (which must exit 0)."""
+    return subprocess.run(
+        [sys.executable, str(ROOT / path), *args],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+        cwd=ROOT,
+    ).stdout
+
+
+def table_rows(out: str) -> list[list[str]]:
+    """The cells of the Markdown table rows printed in ``out``, header and rule left out."""
+    rows = [[c.strip() for c in line.split("|")[1:-1]] for line in out.splitlines()]
+    return [r for r in rows if r and not set(r[0]) <= set("-:")][1:]
+
+
+def test_throughput_benchmark_quick_run_prints_its_table() -> None:
+    out = run_script("benchmarks/throughput.py", "--quick")
+    assert "| vmpe vector env navigation N=3, num_envs=256, pixels |" in out
+    assert "mpe2 simple_spread_v3 N=3: step only (vectors)" in out
+    assert "peak resident memory" in out
+
+
+def test_tracklet_benchmark_prints_its_figures() -> None:
+    out = run_script("benchmarks/tracklets.py", "--repeats", "1", "--frames", "20", "--steps", "30")
+    assert "us/frame: detect" in out and "total" in out
+    assert out.count("steps/s: raw") == 3
+
+
+def test_dropout_tracking_benchmark_measures_what_dropping_costs() -> None:
+    rows = table_rows(run_script("benchmarks/dropout_tracking.py", "--episodes", "4"))
+    assert [r[0] for r in rows] == ["0%", "10%", "20%", "40%"]
+    seen = [float(r[1].rstrip("%")) for r in rows]
+    agent_error = [float(r[2].split("/")[0]) for r in rows]
+    landmark_error = [float(r[3].split("/")[0]) for r in rows]
+    assert seen[0] > 95.0 and 50.0 < seen[3] < 75.0, rows
+    assert agent_error[3] > agent_error[0], rows  # stale agent tracks lag behind
+    assert abs(landmark_error[3] - landmark_error[0]) < 0.1, rows  # static: kept exactly
+
+
+def test_a_scripted_pusher_beats_random_on_push() -> None:
+    """Push is solvable: the scripted pusher moves the ball and beats random actions."""
+    rows = {
+        r[0]: r[1:]
+        for r in table_rows(run_script("scripts/push_scripted_policy.py", "--episodes", "20"))
+    }
+    scripted, random = (float(rows[p][0].split(" ± ")[0]) for p in ("scripted", "random"))
+    start, end = (float(v) for v in rows["scripted"][1].split(" -> "))
+    assert scripted > random + 5.0, rows
+    assert end < start - 0.2, rows  # the ball gets closer to the target
