@@ -16,11 +16,10 @@ import argparse
 
 import numpy as np
 
+from baselines.evaluation import paper_reward
 from vmpe import cooperative_push_v0
 from vmpe.cooperative_push_v0 import BALL_RADIUS
-
-# Unit direction of each Discrete(5) action: no-op, left, right, down, up.
-DIRECTIONS = np.array([[0, 0], [-1, 0], [1, 0], [0, -1], [0, 1]], dtype=np.float64)
+from vmpe.physics import DISCRETE_DIRECTIONS
 
 
 def pusher_actions(pos: np.ndarray, n: int, agent_radius: float) -> list[int]:
@@ -42,7 +41,8 @@ def pusher_actions(pos: np.ndarray, n: int, agent_radius: float) -> list[int]:
                 norm = float(np.linalg.norm(across))
                 side = across / norm if norm > 1e-6 else np.array([-heading[1], heading[0]])
                 want = want + 0.3 * side
-        actions.append(int(np.argmax(DIRECTIONS @ want)) if np.linalg.norm(want) > 1e-3 else 0)
+        moving = np.linalg.norm(want) > 1e-3
+        actions.append(int(np.argmax(DISCRETE_DIRECTIONS @ want)) if moving else 0)
     return actions
 
 
@@ -65,7 +65,7 @@ def play(policy: str, episodes: int, agents: int) -> tuple[np.ndarray, np.ndarra
             _, reward, *_ = env.step(dict(zip(env.agents, chosen, strict=True)))
             total += reward[env.possible_agents[0]]
         end.append(np.linalg.norm(core.pos[0, agents] - core.pos[0, agents + 1]))
-        rewards.append(total * agents)
+        rewards.append(paper_reward(total, agents))
     return np.array(rewards), np.array(start), np.array(end)
 
 

@@ -16,9 +16,9 @@ DAMPING = 0.25
 CONTACT_FORCE = 100.0
 CONTACT_MARGIN = 1e-3
 ACTION_SENSITIVITY = 5.0
-# Unit force of each Discrete(5) action: no-op, left, right, down, up.
-_DIRECTIONS = np.array([[0, 0], [-1, 0], [1, 0], [0, -1], [0, 1]], dtype=np.float64)
-_DIRECTIONS.flags.writeable = False
+DISCRETE_DIRECTIONS = np.array([[0, 0], [-1, 0], [1, 0], [0, -1], [0, 1]], dtype=np.float64)
+"""Unit force of each ``Discrete(5)`` action: no-op, left, right, down, up (read-only)."""
+DISCRETE_DIRECTIONS.flags.writeable = False
 
 
 @dataclass(frozen=True)
@@ -94,7 +94,7 @@ def discrete_to_force(actions: np.ndarray, accel: np.ndarray) -> np.ndarray:
 
     ``actions`` has shape ``(batch, agents)``; ``accel`` has shape ``(agents,)``.
     """
-    return _DIRECTIONS[actions] * accel[None, :, None]
+    return DISCRETE_DIRECTIONS[actions] * accel[None, :, None]
 
 
 def continuous_to_force(actions: np.ndarray, accel: np.ndarray) -> np.ndarray:

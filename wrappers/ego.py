@@ -76,8 +76,9 @@ class EgoResolver:
                 f"{who}: ego must be None, a mapping agent -> role or a callable "
                 f"(agent, tracks) -> track index, got {type(ego).__name__}"
             )
-        self._key = b"-"  # no state's key: role and born bytes never spell it alone
-        self._last = np.full(len(self.agents), -1, dtype=np.int64)
+        # The role-based lookup's last state (role and born bytes) and answer.
+        self._key: bytes | None = None
+        self._last = np.empty(0, dtype=np.int64)
         if self.fn is None:
             self._codes = np.array([list(roles).index(self.role_of[a]) for a in self.agents])
         self.who = who
