@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from baselines.envs import EPISODE_STEPS, TASKS
+from wrappers.graph import UNSEEN_MODES
 
 BASELINES: dict[tuple[str, str], str] = {
     ("pixels", "cnn"): "None+CNN",
@@ -83,6 +84,8 @@ class TrainArgs:
         seed: seeds torch, the action sampling, the arenas and the detection dropping.
         out: run directory (results, checkpoints, TensorBoard logs).
         drop_rate: probability of dropping each detection (tracklets only).
+        unseen: ``keep`` or ``blank``, what a tracklet node shows in a frame where its track
+            was not seen (tracklets only; see ``wrappers.TrackletGraphs``).
         evaluations: number of evaluations over the run (the paper: 60, every 1,000 episodes).
         eval_episodes: episodes per evaluation (the paper: 100).
         checkpoints: checkpoints over the run (plus the final one).
@@ -99,6 +102,7 @@ class TrainArgs:
     seed: int = 0
     out: str = "runs/train"
     drop_rate: float = 0.0
+    unseen: str = "keep"
     evaluations: int = 40
     eval_episodes: int = 20
     checkpoints: int = 4
@@ -158,6 +162,12 @@ def check_args(args: TrainArgs) -> None:
         )
     if not 0.0 <= args.drop_rate < 1.0:
         raise ValueError(f"--drop-rate must be in [0, 1), got {args.drop_rate}")
+    if args.unseen not in UNSEEN_MODES:
+        raise ValueError(f"--unseen must be one of {UNSEEN_MODES}, got {args.unseen!r}")
+    if args.unseen != "keep" and args.repr != "tracklets":
+        raise ValueError(
+            f"--unseen {args.unseen} is a tracklets option; remove --unseen or use --repr tracklets"
+        )
     if args.agents < 1:
         raise ValueError(f"--agents must be >= 1, got {args.agents}")
     if args.task == "prey_predator" and args.agents % 3:

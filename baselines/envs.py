@@ -63,6 +63,7 @@ def make_vmpe_vec_env(
     k: int = 6,
     history: int = 4,
     drop_rate: float = 0.0,
+    unseen: str = "keep",
     image_size: int = 84,
 ) -> VecEnv:
     """``num_arenas`` arenas of a vmpe task as a VecEnv of ``num_arenas * N`` slots.
@@ -74,7 +75,7 @@ def make_vmpe_vec_env(
             ground-truth vectors, a reference).
         N: team size.
         seed: if given, arena ``b`` is seeded with ``seed + b`` at the first reset.
-        k, history, drop_rate: tracklet options (``tracklets`` only).
+        k, history, drop_rate, unseen: tracklet options (``tracklets`` only).
         image_size: side of the rendered square image.
     """
     if representation not in REPRESENTATIONS:
@@ -83,6 +84,11 @@ def make_vmpe_vec_env(
         raise ValueError(
             f"drop_rate={drop_rate} drops detections, which only the tracklets representation "
             f"has; use representation='tracklets' or drop_rate=0"
+        )
+    if representation != "tracklets" and unseen != "keep":
+        raise ValueError(
+            f"unseen={unseen!r} is a tracklets option; use representation='tracklets' or "
+            f"unseen='keep'"
         )
     obs_type = "state" if representation == "state" else "rgb"
     base = vmpe.vector_env(
@@ -100,7 +106,7 @@ def make_vmpe_vec_env(
     elif representation == "segmentation":
         venv = SegmentationVecEnv(base)
     else:
-        venv = TrackletVecEnv(base, k=k, history=history, drop_rate=drop_rate)
+        venv = TrackletVecEnv(base, k=k, history=history, drop_rate=drop_rate, unseen=unseen)
     if seed is not None:
         venv.seed(seed)
     return venv

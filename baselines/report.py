@@ -20,10 +20,18 @@ def _fmt(mean: float, spread: float, digits: int = 1) -> str:
 
 
 def group(results: Iterable[dict[str, Any]]) -> dict[tuple[str, str, int, float], list[dict]]:
-    """Results by (baseline, task, N, drop rate), over seeds."""
+    """Results by (baseline, task, N, drop rate), over seeds.
+
+    The two ``--unseen`` modes never mix: only the ``keep`` runs (the paper's tracker) count
+    when there are any, else the ``blank`` ones.
+    """
+    results = list(results)
+    modes = {r.get("unseen", "keep") for r in results}
+    wanted = "keep" if "keep" in modes else "blank"
     out: dict[tuple[str, str, int, float], list[dict]] = defaultdict(list)
     for r in results:
-        out[(r["baseline"], r["task"], r["agents"], float(r["drop_rate"]))].append(r)
+        if r.get("unseen", "keep") == wanted:
+            out[(r["baseline"], r["task"], r["agents"], float(r["drop_rate"]))].append(r)
     return out
 
 

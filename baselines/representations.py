@@ -187,9 +187,18 @@ class TrackletVecEnv(_ArenaVecEnv):
         k: neighbours per agent besides itself.
         history: frames per node (the paper: 4).
         drop_rate: probability in ``[0, 1)`` of dropping each detection.
+        unseen: ``"keep"`` or ``"blank"``: what a node shows in a frame where its track was not
+            seen (see ``wrappers.TrackletGraphs``).
     """
 
-    def __init__(self, venv: VecEnv, k: int = 6, history: int = 4, drop_rate: float = 0.0) -> None:
+    def __init__(
+        self,
+        venv: VecEnv,
+        k: int = 6,
+        history: int = 4,
+        drop_rate: float = 0.0,
+        unseen: str = "keep",
+    ) -> None:
         who = type(self).__name__
         _check_vmpe(who, venv)
         if not 0.0 <= float(drop_rate) < 1.0:
@@ -203,7 +212,7 @@ class TrackletVecEnv(_ArenaVecEnv):
                 who,
                 detector,
                 roles,
-                TrackletGraphs(roles, agents, k, history),
+                TrackletGraphs(roles, agents, k, history, unseen),
                 ego,
                 Tracker(),
                 drop_rate,
@@ -222,6 +231,7 @@ class TrackletVecEnv(_ArenaVecEnv):
         )
         super().__init__(venv, space)
         self.k, self.history, self.drop_rate = int(k), int(history), float(drop_rate)
+        self.unseen = unseen
 
     # Arena b's last frame (for wrappers.draw_tracks): see wrappers.TrackletStream.
     @property

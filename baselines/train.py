@@ -43,6 +43,7 @@ from baselines.envs import EPISODE_STEPS, TASKS, make_vmpe_vec_env
 from baselines.evaluation import final_metric, model_act, summarize, team_returns
 from baselines.policies import make_model
 from baselines.results import command_line, read_json, versions, write_csv, write_json
+from wrappers.graph import UNSEEN_MODES
 
 EVAL_SEED = 10_000
 """Evaluation arena ``j`` of a run with seed ``s`` is seeded ``EVAL_SEED + 1000 * s + j``."""
@@ -65,6 +66,7 @@ def make_env(args: TrainArgs, num_arenas: int, seed: int | None) -> VecEnv:
         k=args.ppo.k,
         history=args.ppo.history,
         drop_rate=args.drop_rate,
+        unseen=args.unseen,
     )
 
 
@@ -168,6 +170,7 @@ def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: 
         "arch": args.arch,
         "seed": args.seed,
         "drop_rate": args.drop_rate,
+        "unseen": args.unseen,
         "status": status,
         "final_metric": final_metric(cb.evaluations),
         "final_metric_team": final_metric(cb.evaluations, "team_mean"),
@@ -292,6 +295,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--drop-rate", type=float, default=d.drop_rate, help="detection drop rate (tracklets)"
     )
+    p.add_argument(
+        "--unseen",
+        choices=UNSEEN_MODES,
+        default=d.unseen,
+        help="what a tracklet node shows in a frame where its track was not seen: its last "
+        "role and position (keep, the paper's tracker) or zeros (blank)",
+    )
     p.add_argument("--evaluations", type=int, default=d.evaluations, help="evaluations per run")
     p.add_argument("--eval-episodes", type=int, default=d.eval_episodes)
     p.add_argument("--checkpoints", type=int, default=d.checkpoints)
@@ -342,6 +352,7 @@ def args_from_cli(argv: list[str] | None = None) -> tuple[TrainArgs, bool]:
         seed=ns.seed,
         out=ns.out,
         drop_rate=ns.drop_rate,
+        unseen=ns.unseen,
         evaluations=ns.evaluations,
         eval_episodes=ns.eval_episodes,
         checkpoints=ns.checkpoints,

@@ -18,6 +18,9 @@ Each node is one tracked object; its feature is the concatenation, most recent f
   so it is given.
 
 Frames before a track's birth are all zeros. At the first frame the history holds copies of it.
+A frame in which a track is not seen shows its last role and position (``unseen="keep"``, the
+paper's tracker) or, with ``unseen="blank"``, is all zeros like a frame before its birth: the
+missed object's information is gone from that frame, not only marked stale.
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ SELF, TEAMMATE = "self", "teammate"
 GEOMETRY = ("x", "y", "d_left", "d_right", "d_top", "d_bottom", "seen", "dx", "dy")
 # Columns within GEOMETRY: x, y and the four edge distances come from one affine map.
 _LEFT, _RIGHT, _SEEN, _DX = (GEOMETRY.index(n) for n in ("d_left", "d_right", "seen", "dx"))
+UNSEEN_MODES = ("keep", "blank")
 
 
 class TrackletGraphs:
@@ -43,11 +47,23 @@ class TrackletGraphs:
         team_roles: roles of the team; their tracks are "self" or "teammate".
         k: neighbours per agent besides itself.
         history: frames per node.
+        unseen: what a frame of a track not seen in it shows: ``"keep"`` (its last role and
+            position, seen flag 0) or ``"blank"`` (zeros, as before the track's birth).
     """
 
     def __init__(
-        self, roles: Sequence[str], team_roles: Sequence[str], k: int, history: int
+        self,
+        roles: Sequence[str],
+        team_roles: Sequence[str],
+        k: int,
+        history: int,
+        unseen: str = "keep",
     ) -> None:
+        if unseen not in UNSEEN_MODES:
+            raise ValueError(
+                f"TrackletGraphs: unseen must be one of {UNSEEN_MODES}, got {unseen!r}"
+            )
+        self.unseen = unseen
         self.roles = tuple(roles)
         self.team_roles = tuple(r for r in self.roles if r in set(team_roles))
         self.other_roles = tuple(r for r in self.roles if r not in set(team_roles))
@@ -102,6 +118,8 @@ class TrackletGraphs:
         body[:, self._geo + _SEEN] = state.seen
         if not state.all_born:
             body[~state.born] = 0.0
+        if self.unseen == "blank" and not state.seen.all():
+            body[~state.seen] = 0.0
 
     def _affine_for(self, height: int, width: int) -> np.ndarray:
         """``(2, 6)``: pixel (x, y) -> (x, y, d_left, d_right, d_top, d_bottom), scaled."""

@@ -13,7 +13,7 @@ from wrappers.base import ObservationWrapperBase
 from wrappers.color_detector import ColorDetector
 from wrappers.detections import Detections
 from wrappers.ego import EgoFn, EgoResolver
-from wrappers.graph import TrackletGraphs
+from wrappers.graph import UNSEEN_MODES, TrackletGraphs
 from wrappers.image_source import ImageSource, check_image_source, grab_image
 from wrappers.palette import env_palette
 from wrappers.stream import TrackletStream
@@ -50,6 +50,9 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
         drop_rate: probability in ``[0, 1)`` of dropping each detection before tracking (the
             paper's robustness study), drawn from a generator seeded by ``reset(seed=...)``;
             the first frame of an episode is never dropped, so that tracks start complete.
+        unseen: what a node shows in a frame where its track was not seen (a dropped, missed
+            or hidden detection): ``"keep"`` (the paper's tracker: the last role and position,
+            seen flag 0) or ``"blank"`` (zeros, as before the track's birth).
         image_source: ``"observation"`` (any agent's observation; all are the same image),
             ``"render"`` (``env.render()`` in ``rgb_array`` mode), ``"state"`` (``env.state()``),
             or a callable ``(env, observations) -> image``.
@@ -69,6 +72,7 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
         k: int = 6,
         history: int = 4,
         drop_rate: float = 0.0,
+        unseen: str = "keep",
         image_source: ImageSource = "observation",
         roles: Sequence[str] | None = None,
         team_roles: Sequence[str] | None = None,
@@ -104,6 +108,8 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
             raise TypeError(f"{who}: drop_rate must be a float in [0, 1), got {drop_rate!r}")
         if not 0.0 <= float(drop_rate) < 1.0:
             raise ValueError(f"{who}: drop_rate must be a float in [0, 1), got {drop_rate!r}")
+        if unseen not in UNSEEN_MODES:
+            raise ValueError(f"{who}: unseen must be one of {UNSEEN_MODES}, got {unseen!r}")
         if obs_format not in OBS_FORMATS:
             raise ValueError(f"{who}: obs_format must be one of {OBS_FORMATS}, got {obs_format!r}")
         if tracker is not None and not isinstance(tracker, Tracker):
@@ -125,7 +131,10 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
                     f"{who}: team_roles {unknown!r} are not among the roles {self.roles!r}"
                 )
             team = set(team_roles)
-        self.graphs = TrackletGraphs(self.roles, [r for r in self.roles if r in team], k, history)
+        self.unseen = unseen
+        self.graphs = TrackletGraphs(
+            self.roles, [r for r in self.roles if r in team], k, history, unseen
+        )
         self.k = int(k)
         self.history = int(history)
         self.metadata["name"] = f"{self.metadata.get('name', type(env).__name__)}_tracklets"

@@ -72,17 +72,21 @@ def test_segmentation_channels_and_terminal_frames() -> None:
             assert np.array_equal(venv.detector.classify(images[b]), gt[b])
 
 
-@pytest.mark.parametrize("drop_rate", [0.0, 0.3])
+@pytest.mark.parametrize(("drop_rate", "unseen"), [(0.0, "keep"), (0.3, "keep"), (0.3, "blank")])
 @pytest.mark.parametrize("task", ["cooperative_navigation_v0", "cooperative_push_v0"])
-def test_tracklets_equal_the_pettingzoo_wrapper(task: str, drop_rate: float) -> None:
+def test_tracklets_equal_the_pettingzoo_wrapper(task: str, drop_rate: float, unseen: str) -> None:
     arenas, seed = 2, 5
-    venv = TrackletVecEnv(vmpe.vector_env(task, arenas, N=3), drop_rate=drop_rate)
+    venv = TrackletVecEnv(vmpe.vector_env(task, arenas, N=3), drop_rate=drop_rate, unseen=unseen)
     venv.seed(seed)
     batch_obs = venv.reset()
     steps = _step_all(venv, STEPS, seed=1)
     for b in range(arenas):
         env = SemanticTrackletWrapper(
-            getattr(vmpe, task).parallel_env(N=3), venv.detector, k=6, drop_rate=drop_rate
+            getattr(vmpe, task).parallel_env(N=3),
+            venv.detector,
+            k=6,
+            drop_rate=drop_rate,
+            unseen=unseen,
         )
         obs, _ = env.reset(seed=seed + b)
         _assert_same(obs, batch_obs, b)
@@ -112,9 +116,11 @@ def _assert_same(obs: dict, batch: dict, b: int) -> None:
         np.testing.assert_array_equal(single["mask"], batch["mask"][b * 3 + i])
 
 
-def test_drop_rate_needs_tracklets() -> None:
+def test_drop_rate_and_unseen_need_tracklets() -> None:
     with pytest.raises(ValueError, match="tracklets"):
         make_vmpe_vec_env("navigation", 1, representation="pixels", drop_rate=0.1)
+    with pytest.raises(ValueError, match="unseen='blank' is a tracklets option"):
+        make_vmpe_vec_env("navigation", 1, representation="segmentation", unseen="blank")
 
 
 def test_unknown_task_and_representation() -> None:

@@ -65,6 +65,8 @@ def test_resume_with_other_arguments_is_refused(tmp_path: Path) -> None:
         ({"task": "prey_predator", "agents": 4}, "multiple of 3"),
         ({"repr": "state", "arch": "gcn"}, "state vectors to the MLP"),
         ({"repr": "state", "arch": "mlp", "drop_rate": 0.2}, "only --repr tracklets"),
+        ({"repr": "pixels", "arch": "cnn", "unseen": "blank"}, "is a tracklets option"),
+        ({"unseen": "zero"}, "--unseen must be one of"),
     ],
 )
 def test_incompatible_choices(tmp_path: Path, changes: dict, message: str) -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from wrappers import Detections, Tracker, TrackletGraphs, init_tracks
 
@@ -143,6 +144,50 @@ def test_seen_flag_follows_the_tracker() -> None:
     nodes, _, _ = graphs.build(state, np.array([0, -1]), 84, 84)
     assert frame(nodes, graphs, 0)["seen"][0].tolist() == [1, 0]
     assert frame(nodes, graphs, 1)["seen"][0].tolist() == [1, 1]
+
+
+def test_unseen_blank_zeros_the_frames_of_unseen_tracks_and_keep_does_not() -> None:
+    detections = [
+        Detections(
+            np.array([[10.0, 10.0], [30.0, 10.0], [60.0, 60.0]]), np.array([0, 1, 2]), ROLES
+        ),
+        Detections(np.array([[11.0, 10.0], [31.0, 10.0]]), np.array([0, 1]), ROLES),  # no landmark
+        Detections(np.array([[12.0, 10.0], [60.0, 60.0]]), np.array([0, 2]), ROLES),  # no agent_1
+    ]
+    built = {}
+    for unseen in ("keep", "blank"):
+        graphs = TrackletGraphs(ROLES, ("agent_0", "agent_1"), k=2, history=3, unseen=unseen)
+        tracker = Tracker()
+        graphs.reset(tracker.update(detections[0]), 84, 84)
+        for d in detections[1:]:
+            state = tracker.update(d)
+            graphs.push(state, 84, 84)
+        built[unseen] = graphs.build(state, np.array([0, 1]), 84, 84)
+    keep, blank = built["keep"], built["blank"]
+    np.testing.assert_array_equal(keep[1], blank[1])  # the same nodes and mask ...
+    np.testing.assert_array_equal(keep[2], blank[2])
+    graphs = TrackletGraphs(ROLES, ("agent_0", "agent_1"), k=2, history=3)
+    seen_at = {0: [1, 1, 1], 1: [0, 1, 1], 2: [1, 0, 1]}  # frames t-0, t-1, t-2 of each track
+    for agent in (0, 1):
+        for row, track in enumerate(keep[2][agent].tolist()):
+            for t, seen in enumerate(seen_at[track]):
+                kept = frame(keep[0], graphs, t)
+                part = {name: v[agent, row] for name, v in frame(blank[0], graphs, t).items()}
+                if not seen:  # zeros (keep shows the last role and position, seen 0)
+                    assert not any(v.any() for v in part.values())
+                    assert kept["seen"][agent, row] == 0 and kept["cat"][agent, row].any()
+                    continue
+                for name in ("cat", "xy", "edges", "seen"):  # as with keep where it was seen
+                    np.testing.assert_array_equal(part[name], kept[name][agent, row])
+                if seen_at[agent][t]:  # offsets need the viewer's own frame too
+                    np.testing.assert_array_equal(part["offset"], kept["offset"][agent, row])
+                else:
+                    assert not part["offset"].any() and kept["offset"][agent, row].any()
+
+
+def test_unseen_must_be_keep_or_blank() -> None:
+    with pytest.raises(ValueError, match=r"unseen must be one of \('keep', 'blank'\), got 'zero'"):
+        TrackletGraphs(ROLES, ("agent_0",), k=1, history=1, unseen="zero")
 
 
 def expected_offsets(nodes: np.ndarray, graphs: TrackletGraphs, t: int) -> np.ndarray:

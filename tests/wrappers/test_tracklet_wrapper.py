@@ -85,6 +85,23 @@ def test_reset_restarts_tracks_and_same_seed_same_observations() -> None:
         ob, *_ = b.step(dict.fromkeys(b.agents, 2))
 
 
+def test_unseen_blank_zeros_every_unseen_real_node_frame() -> None:
+    env = wrap(make_task("cooperative_navigation_v0", N=6), drop_rate=0.4, unseen="blank")
+    obs, _ = env.reset(seed=3)
+    frame = env.graphs.frame_size
+    seen_col = len(env.categories) + 6
+    blanked = 0
+    while env.agents:
+        obs, *_ = env.step(dict.fromkeys(env.agents, 1))
+        for o in obs.values():
+            latest = o["nodes"][:, :frame][o["mask"] > 0]  # real nodes, frame t-0
+            unseen = latest[:, seen_col] == 0
+            assert not latest[unseen].any()
+            assert latest[~unseen, len(env.categories) + 2 : seen_col].any(axis=1).all()
+            blanked += int(unseen.sum())
+    assert blanked > 50
+
+
 def test_drop_rate_drops_detections_seeded_by_reset() -> None:
     def unseen_counts(seed: int, rate: float) -> list[int]:
         env = wrap(make_task("cooperative_navigation_v0", N=6), drop_rate=rate)
@@ -217,6 +234,7 @@ def test_malformed_detector_output_is_named(value: object, error: type, match: s
         ({"history": 0}, ValueError, "history must be an int >= 1"),
         ({"drop_rate": 1.0}, ValueError, "drop_rate must be a float in \\[0, 1\\)"),
         ({"drop_rate": "0.1"}, TypeError, "drop_rate"),
+        ({"unseen": "zero"}, ValueError, "unseen must be one of \\('keep', 'blank'\\)"),
         ({"image_source": "camera"}, ValueError, "image_source must be one of"),
         ({"image_source": "render"}, ValueError, "render_mode='rgb_array'"),
         ({"obs_format": "flat"}, ValueError, "obs_format must be one of"),
