@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from baselines.config import BASELINES, REFERENCES, PPOConfig, TrainArgs, to_dict
+from baselines.config import BASELINES, REFERENCES, PPOConfig, TrainArgs, from_dict, to_dict
 from baselines.envs import make_vmpe_vec_env
 from baselines.evaluation import paper_reward, random_act, team_returns
 from baselines.report import claims, curves_png, table1, table2
@@ -155,13 +155,16 @@ def finished(args: TrainArgs) -> dict[str, Any] | None:
         results = read_json(path)
     except ValueError:
         return None
-    same = results.get("config") == to_dict(args)
+    try:
+        # Through TrainArgs, so that a field added since (at its default) still matches.
+        same = to_dict(from_dict(results.get("config", {}))) == to_dict(args)
+    except TypeError:  # a field that no longer exists
+        return None
     return results if same and results.get("status") == "done" else None
 
 
 def run_one(config: dict[str, Any]) -> dict[str, Any]:
     """Train one run (in a worker process); resume it if it was interrupted."""
-    from baselines.config import from_dict
     from baselines.train import run
 
     args = from_dict(config)

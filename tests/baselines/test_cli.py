@@ -128,3 +128,22 @@ def test_random_reference_replays_the_runs_evaluation_episodes() -> None:
     first, second = random_reference(tier, repeats=2), random_reference(tier, repeats=2)
     assert first == second  # seeded: the same start states and the same random actions
     assert random_reference(tier, repeats=1) != first  # more repeats, another average
+
+
+def test_finished_runs_from_before_a_new_field_are_reused(tmp_path: Path) -> None:
+    from baselines.config import TrainArgs, to_dict
+    from baselines.reproduce import finished
+
+    args = TrainArgs(out=str(tmp_path / "run"))
+    Path(args.out).mkdir()
+    old_config = to_dict(args)
+    del old_config["unseen"]  # written before the field existed: it had the default
+    (Path(args.out) / "results.json").write_text(
+        json.dumps({"config": old_config, "status": "done"})
+    )
+    assert finished(args) is not None
+    assert finished(TrainArgs(out=args.out, unseen="blank")) is None
+    (Path(args.out) / "results.json").write_text(
+        json.dumps({"config": {**old_config, "gone": 1}, "status": "done"})
+    )
+    assert finished(args) is None
