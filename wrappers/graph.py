@@ -87,6 +87,7 @@ class TrackletGraphs:
         self._affine_size = (0, 0)
         self._affine_scaled = self._affine
         self._rows: np.ndarray | None = None
+        self._complete_frames = 0  # latest frames in a row in which every track is present
         self._rows_cache = np.arange(0)
         self._ones_cache = np.ones((0, 0), dtype=np.float32)
 
@@ -104,8 +105,9 @@ class TrackletGraphs:
         high = np.ones(self.frame_size, dtype=np.float32)
         return np.tile(low, self.history), np.tile(high, self.history)
 
-    def _fill(self, rows: np.ndarray, state: TrackState, height: int, width: int) -> None:
-        """Write one frame's viewer-independent rows into ``rows`` ``(T + 1, F)``.
+    def _fill(self, rows: np.ndarray, state: TrackState, height: int, width: int) -> bool:
+        """Write one frame's viewer-independent rows into ``rows`` ``(T + 1, F)``; return
+        whether every track is present in it (none left at zeros).
 
         The last row is padding (left as it is: zeros). Columns 0 and 1 hold "born" and "born
         with a team role"; ``build`` turns them into the viewer's "self" and "teammate" columns
@@ -116,10 +118,13 @@ class TrackletGraphs:
         body[:, self._geo : self._geo + _SEEN] = state.xy @ self._affine_for(height, width)
         body[:, self._geo : self._geo + _SEEN] += self._offset
         body[:, self._geo + _SEEN] = state.seen
-        if not state.all_born:
+        complete = state.all_born
+        if not complete:
             body[~state.born] = 0.0
         if self.unseen == "blank" and not state.seen.all():
             body[~state.seen] = 0.0
+            complete = False
+        return complete
 
     def _affine_for(self, height: int, width: int) -> np.ndarray:
         """``(2, 6)``: pixel (x, y) -> (x, y, d_left, d_right, d_top, d_bottom), scaled."""
@@ -132,14 +137,18 @@ class TrackletGraphs:
     def reset(self, state: TrackState, height: int, width: int) -> None:
         """Start a new episode's history, filled with copies of its first frame."""
         self._rows = np.zeros((len(state) + 1, self.history, self.frame_size), dtype=np.float32)
-        self._fill(self._rows[:, 0], state, height, width)
+        complete = self._fill(self._rows[:, 0], state, height, width)
         self._rows[:, 1:] = self._rows[:, :1]
+        self._complete_frames = self.history if complete else 0
 
     def push(self, state: TrackState, height: int, width: int) -> None:
         """Append a frame (the tracks must be the ones of this episode)."""
         assert self._rows is not None, "reset() first"
         self._rows[:, 1:] = self._rows[:, :-1]
-        self._fill(self._rows[:, 0], state, height, width)
+        if self._fill(self._rows[:, 0], state, height, width):
+            self._complete_frames = min(self._complete_frames + 1, self.history)
+        else:
+            self._complete_frames = 0
 
     def build(
         self, state: TrackState, ego: np.ndarray, height: int, width: int
@@ -182,7 +191,7 @@ class TrackletGraphs:
             nodes = self._rows[order]  # (A, K + 1, history, F)
             nodes[:, 0, :, 1] = 0.0
             nodes[:, 1:, :, 0] = 0.0
-            self._offsets(nodes)
+            self._offsets(nodes, every_frame=self._complete_frames >= self.history)
             return nodes.reshape(a, k1, self.node_size), self._ones(a, k1), order
         index = np.full((a, k1), t, dtype=np.int64)
         index[:, : order.shape[1]] = order
@@ -203,15 +212,21 @@ class TrackletGraphs:
             np.where(valid, index, -1),
         )
 
-    def _offsets(self, nodes: np.ndarray) -> None:
-        """Fill ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)`` from node 0 (own or padding)."""
+    def _offsets(self, nodes: np.ndarray, every_frame: bool = False) -> None:
+        """Fill ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)`` from node 0 (own or padding).
+
+        ``every_frame``: every node has every frame (no zero frame), so no frame needs the
+        check.
+        """
         g = self._geo
         xy, offset = nodes[..., g : g + 2], nodes[..., g + _DX : g + _DX + 2]
-        # d_left + d_right is 1 in a frame that exists and 0 in a zero (missing) frame.
-        scale = nodes[..., g + _LEFT] + nodes[..., g + _RIGHT]
-        scale *= 0.5 * scale[:, :1]
         np.subtract(xy, xy[:, :1], out=offset)
-        offset *= scale[..., None]
+        offset *= 0.5
+        if not every_frame:
+            # d_left + d_right is 1 in a frame that exists and 0 in a zero (missing) frame.
+            exists = nodes[..., g + _LEFT] + nodes[..., g + _RIGHT] > 0.5
+            exists &= exists[:, :1]
+            offset *= exists[..., None]
 
     def _ones(self, a: int, k1: int) -> np.ndarray:
         """A fresh all-ones mask (copied from a cached one: cheaper than allocating)."""
