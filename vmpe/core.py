@@ -62,6 +62,11 @@ class BatchedCore:
         self.pos = np.zeros(shape)
         self.vel = np.zeros(shape)
         self.steps = np.zeros(num_envs, dtype=np.int64)
+        # (pos bytes, pairwise_distance(pos)) after the last step: the next step starts there.
+        self._last_pairwise: tuple[bytes, tuple[np.ndarray, np.ndarray]] = (
+            b"",
+            (self.pos, self.pos),
+        )
         self.rngs: list[np.random.Generator | None] = [None] * num_envs
         self._ids = np.arange(self.spec.num_entities)
 
@@ -79,14 +84,23 @@ class BatchedCore:
         """Advance every env by one step under agent forces ``(B, N, 2)``; return team rewards."""
         force = np.zeros(self.pos.shape)  # (np.zeros_like costs a Python-level dispatch)
         force[:, : self.num_agents] = agent_force
-        pairwise = physics.pairwise_distance(self.pos)
+        pairwise = self._pairwise_distance()
         scripted = self.scenario.scripted_force(self.pos, *pairwise, self.rngs)
         if scripted is not None:
             force += scripted
         self.pos, self.vel = physics.step(self.pos, self.vel, force, self.spec, pairwise)
         self.steps += 1
-        _, dist = physics.pairwise_distance(self.pos)
-        return self.scenario.reward(self.pos, dist)
+        pairwise = physics.pairwise_distance(self.pos)
+        self._last_pairwise = (self.pos.tobytes(), pairwise)
+        return self.scenario.reward(self.pos, pairwise[1])
+
+    def _pairwise_distance(self) -> tuple[np.ndarray, np.ndarray]:
+        """``physics.pairwise_distance(self.pos)``: the last step's, if ``pos`` still holds the
+        same values (no reset or outside change since), else computed anew."""
+        key, pairwise = self._last_pairwise
+        if key == self.pos.tobytes():
+            return pairwise
+        return physics.pairwise_distance(self.pos)
 
     def action_force(self, actions: np.ndarray, continuous: bool) -> np.ndarray:
         """Forces ``(B, N, 2)`` from validated actions (``(B, N)`` ints or ``(B, N, 5)`` floats)."""

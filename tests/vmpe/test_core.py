@@ -59,6 +59,27 @@ def test_reset_one_env_of_a_batch(task: str) -> None:
     assert batch.steps.tolist() == [0, 1]
 
 
+@pytest.mark.parametrize("task", TASKS)
+def test_reused_distances_follow_positions_changed_between_steps(task: str) -> None:
+    """A step reuses the previous step's pairwise distances only while ``pos`` is unchanged:
+    a reset or a hand-made change in place is seen (same steps as a core that never reuses)."""
+    cores = [BatchedCore(scenario_of(task), num_envs=2) for _ in range(2)]
+    rng = np.random.default_rng(1)
+    for core in cores:
+        core.reset([0, 1], [4, 5])
+    for t in range(12):
+        force = rng.normal(0.0, 1.0, (2, cores[0].num_agents, 2))
+        cores[1]._last_pairwise = (b"", cores[1]._last_pairwise[1])  # never reuse
+        rewards = [core.step(force) for core in cores]
+        assert np.array_equal(rewards[0], rewards[1])
+        assert np.array_equal(cores[0].pos, cores[1].pos)
+        for core in cores:
+            if t == 4:
+                core.pos[1, 0] += 0.05  # in place
+            if t == 8:
+                core.reset([0], [6])
+
+
 @pytest.mark.parametrize(
     ("size", "shape"), [(84, (84, 84)), ((64, 96), (64, 96)), (np.int64(40), (40, 40))]
 )
