@@ -195,6 +195,10 @@ class VmpeParallelEnv(ParallelEnv):
 
     def check_actions(self, values: list[Any], agents: list[str]) -> np.ndarray:
         """The actions ``values`` of ``agents`` as an array, or a ``ValueError`` saying why."""
+        if not self.continuous_actions and all(
+            type(v) is int and 0 <= v < NUM_ACTIONS for v in values
+        ):
+            return np.array(values, dtype=np.int64)  # the common case, in plain Python
         who = f"{self.metadata['name']}.step"
         check_each_shape(values, agents, (NUM_ACTIONS,) if self.continuous_actions else (), who)
         if self.continuous_actions:
