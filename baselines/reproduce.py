@@ -17,7 +17,9 @@ Sizing of the cpu tier (2 cores, torch 1 thread per process, two runs at a time)
 run (docs/results/cpu_tier, 2026-12-12) trained at these agent-steps/s per run, two runs sharing
 the machine: None+CNN ~530, Segmentation+CNN ~600, Tracklets+MLP ~5,800, Tracklets+GCN ~2,900,
 State+MLP ~12,700. At T = 300,000 agent-steps per run (4,000 episodes of N=3; the paper: 60,000)
-the 54 runs took 107 min, the 18 CNN runs most of it.
+the 54 runs took 107 min, the 18 CNN runs most of it. The dropout study with blank unseen
+frames (12 more runs, added after that run) took 12.5 min on its own, two at a time: about
+2 h in all.
 """
 
 from __future__ import annotations
@@ -53,7 +55,10 @@ class Tier:
         evaluations: evaluations per run.
         eval_episodes: episodes per evaluation.
         dropout_cells: ``(task, N)`` pairs of the dropout study (Tracklets+GCN).
-        drop_rates: drop rates besides 0 (the 0 % runs are Table I's).
+        drop_rates: drop rates besides 0 (the 0 % runs of ``keep`` are Table I's).
+        dropout_unseen: the dropout study's ``--unseen`` modes: ``keep`` (the paper's tracker:
+            a missed track keeps its last role and position) and ``blank`` (its frame is
+            zeros: the dropped information is gone), which also runs its own 0 %.
         ppo: PPO hyperparameters (the same for every representation).
         references: also run the reference pairs (``baselines.config.REFERENCES``, e.g.
             State+MLP on the ground-truth vectors) on every Table I cell and seed.
@@ -67,6 +72,7 @@ class Tier:
     eval_episodes: int
     dropout_cells: tuple[tuple[str, int], ...]
     drop_rates: tuple[float, ...] = (0.1, 0.2, 0.4)
+    dropout_unseen: tuple[str, ...] = ("keep", "blank")
     ppo: PPOConfig = field(default_factory=PPOConfig)
     references: bool = True
 
@@ -113,10 +119,12 @@ def plan(tier: Tier, out: Path) -> list[TrainArgs]:
         for task, n in tier.cells:
             for seed in tier.seeds:
                 runs.append(_args(tier, out, task, n, rep, arch, seed, 0.0))
-    for task, n in tier.dropout_cells:
-        for rate in tier.drop_rates:
-            for seed in tier.seeds:
-                runs.append(_args(tier, out, task, n, "tracklets", "gcn", seed, rate))
+    for unseen in tier.dropout_unseen:
+        rates = tier.drop_rates if unseen == "keep" else (0.0, *tier.drop_rates)
+        for task, n in tier.dropout_cells:
+            for rate in rates:
+                for seed in tier.seeds:
+                    runs.append(_args(tier, out, task, n, "tracklets", "gcn", seed, rate, unseen))
     if tier.references:
         for rep, arch in REFERENCES:
             for task, n in tier.cells:
@@ -126,9 +134,18 @@ def plan(tier: Tier, out: Path) -> list[TrainArgs]:
 
 
 def _args(
-    tier: Tier, out: Path, task: str, n: int, rep: str, arch: str, seed: int, rate: float
+    tier: Tier,
+    out: Path,
+    task: str,
+    n: int,
+    rep: str,
+    arch: str,
+    seed: int,
+    rate: float,
+    unseen: str = "keep",
 ) -> TrainArgs:
     name = f"{task}_N{n}_{rep}_{arch}" + (f"_drop{round(100 * rate)}" if rate else "")
+    name += "" if unseen == "keep" else f"_{unseen}"
     return TrainArgs(
         task=task,
         agents=n,
@@ -138,6 +155,7 @@ def _args(
         seed=seed,
         out=str(out / "runs" / f"{name}_s{seed}"),
         drop_rate=rate,
+        unseen=unseen,
         evaluations=tier.evaluations,
         eval_episodes=tier.eval_episodes,
         checkpoints=2,
@@ -247,6 +265,7 @@ def random_reference(tier: Tier, repeats: int = 10) -> dict[tuple[str, int], tup
 
 def _progress(log: Any, i: int, total: int, r: dict[str, Any]) -> None:
     drop = f" drop {r['drop_rate']:.0%}" if r["drop_rate"] else ""
+    drop += " blank" if r.get("unseen", "keep") == "blank" else ""
     print(
         f"[{i}/{total}] {r['baseline']} {r['task']} N={r['agents']}{drop} seed {r['seed']}: "
         f"{r['final_metric']:.1f} ({r['agent_steps_per_s']:.0f} agent-steps/s, "
@@ -291,6 +310,10 @@ def write_report(
         "",
         table2(results, (0.0, *tier.drop_rates)),
         "",
+        "A detection is dropped before tracking; the tracker keeps the missed track's last role "
+        "and position (the seen flag is 0).",
+        "",
+        *_blank_table(results, tier),
         "## Checks of issue 5",
         "",
         *(claims(results, reference) or ["- no comparable runs"]),
@@ -324,11 +347,30 @@ def write_report(
                     "wall_time_s",
                 )
             }
+            | {"unseen": r.get("unseen", "keep")}
             for r in results
         ],
     }
     write_json(out / "summary.json", summary)
     return summary
+
+
+def _blank_table(results: list[dict[str, Any]], tier: Tier) -> list[str]:
+    """The Table II section of the ``--unseen blank`` runs (none if there are none)."""
+    blank = [r for r in results if r.get("unseen", "keep") == "blank"]
+    if not blank:
+        return []
+    return [
+        "## Table II layout, unseen frames blank: Tracklets+GCN vs drop rate, ours / paper",
+        "",
+        table2(blank, (0.0, *tier.drop_rates)),
+        "",
+        "The same study with `--unseen blank`: a node's frame in which its track was not seen "
+        "is all zeros, so a dropped object's location and role are gone from that frame (the "
+        "paper: 'randomly dropping objects' information, i.e., location and role'). The 0 % "
+        "column is its own runs.",
+        "",
+    ]
 
 
 def _ppo_text(ppo: PPOConfig) -> str:

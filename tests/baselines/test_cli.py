@@ -91,7 +91,10 @@ def test_reproduce_smoke_tier(tmp_path: Path) -> None:
     assert "train agent-steps/s" in text
     assert (out / "curves.png").stat().st_size > 0
     summary = json.loads((out / "summary.json").read_text())
-    assert len(summary["runs"]) == 6  # 4 baselines, 1 dropout run, the State+MLP reference
+    # 4 baselines, 1 dropout run, 2 blank dropout runs (0 and 40 %), the State+MLP reference
+    assert len(summary["runs"]) == 8
+    assert "Table II layout, unseen frames blank" in text
+    assert sum(r["unseen"] == "blank" for r in summary["runs"]) == 2
     assert "| State (reference) | MLP |" in text
     assert "| Random policy | — |" in text
     assert "Tracklets+GCN beats the random policy by more than the seed spread" in text
