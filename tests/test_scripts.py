@@ -41,6 +41,15 @@ def test_tracklet_benchmark_prints_its_figures() -> None:
     assert out.count("steps/s: raw") == 3
 
 
+def test_wrapped_ab_runs_each_checkout_in_its_own_process() -> None:
+    rows = table_rows(
+        run_script("benchmarks/wrapped_ab.py", str(ROOT), "--rounds", "1", "--windows", "1")
+    )
+    assert [r[:2] for r in rows] == [["1", str(ROOT)]]
+    wrapped, plain = (float(cell.split("/")[1]) for cell in rows[0][2:])
+    assert wrapped > plain > 0  # the wrapper adds work to the same env's step
+
+
 def test_dropout_tracking_benchmark_measures_what_dropping_costs() -> None:
     rows = table_rows(run_script("benchmarks/dropout_tracking.py", "--episodes", "4"))
     assert [r[0] for r in rows] == ["0%", "10%", "20%", "40%"]
