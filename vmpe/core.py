@@ -63,10 +63,7 @@ class BatchedCore:
         self.vel = np.zeros(shape)
         self.steps = np.zeros(num_envs, dtype=np.int64)
         # (pos bytes, pairwise_distance(pos)) after the last step: the next step starts there.
-        self._last_pairwise: tuple[bytes, tuple[np.ndarray, np.ndarray]] = (
-            b"",
-            (self.pos, self.pos),
-        )
+        self._last_pairwise: tuple[bytes, tuple[np.ndarray, np.ndarray]] | None = None
         self.rngs: list[np.random.Generator | None] = [None] * num_envs
         self._ids = np.arange(self.spec.num_entities)
 
@@ -97,9 +94,9 @@ class BatchedCore:
     def _pairwise_distance(self) -> tuple[np.ndarray, np.ndarray]:
         """``physics.pairwise_distance(self.pos)``: the last step's, if ``pos`` still holds the
         same values (no reset or outside change since), else computed anew."""
-        key, pairwise = self._last_pairwise
-        if key == self.pos.tobytes():
-            return pairwise
+        last = self._last_pairwise
+        if last is not None and last[0] == self.pos.tobytes():
+            return last[1]
         return physics.pairwise_distance(self.pos)
 
     def action_force(self, actions: np.ndarray, continuous: bool) -> np.ndarray:
