@@ -19,6 +19,11 @@ def _fmt(mean: float, spread: float, digits: int = 1) -> str:
     return f"{mean:.{digits}f} ± {spread:.{digits}f}"
 
 
+def unseen_of(result: dict[str, Any]) -> str:
+    """A run's ``--unseen`` mode (``keep`` for runs written before the option existed)."""
+    return result.get("unseen", "keep")
+
+
 def group(results: Iterable[dict[str, Any]]) -> dict[tuple[str, str, int, float], list[dict]]:
     """Results by (baseline, task, N, drop rate), over seeds.
 
@@ -26,11 +31,11 @@ def group(results: Iterable[dict[str, Any]]) -> dict[tuple[str, str, int, float]
     when there are any, else the ``blank`` ones.
     """
     results = list(results)
-    modes = {r.get("unseen", "keep") for r in results}
+    modes = {unseen_of(r) for r in results}
     wanted = "keep" if "keep" in modes else "blank"
     out: dict[tuple[str, str, int, float], list[dict]] = defaultdict(list)
     for r in results:
-        if r.get("unseen", "keep") == wanted:
+        if unseen_of(r) == wanted:
             out[(r["baseline"], r["task"], r["agents"], float(r["drop_rate"]))].append(r)
     return out
 

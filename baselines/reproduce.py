@@ -39,7 +39,7 @@ import numpy as np
 from baselines.config import BASELINES, REFERENCES, PPOConfig, TrainArgs, from_dict, to_dict
 from baselines.envs import make_vmpe_vec_env
 from baselines.evaluation import paper_reward, random_act, team_returns
-from baselines.report import claims, curves_png, table1, table2
+from baselines.report import claims, curves_png, table1, table2, unseen_of
 from baselines.results import command_line, read_json, versions, write_json
 
 
@@ -265,7 +265,7 @@ def random_reference(tier: Tier, repeats: int = 10) -> dict[tuple[str, int], tup
 
 def _progress(log: Any, i: int, total: int, r: dict[str, Any]) -> None:
     drop = f" drop {r['drop_rate']:.0%}" if r["drop_rate"] else ""
-    drop += " blank" if r.get("unseen", "keep") == "blank" else ""
+    drop += " blank" if unseen_of(r) == "blank" else ""
     print(
         f"[{i}/{total}] {r['baseline']} {r['task']} N={r['agents']}{drop} seed {r['seed']}: "
         f"{r['final_metric']:.1f} ({r['agent_steps_per_s']:.0f} agent-steps/s, "
@@ -347,7 +347,7 @@ def write_report(
                     "wall_time_s",
                 )
             }
-            | {"unseen": r.get("unseen", "keep")}
+            | {"unseen": unseen_of(r)}
             for r in results
         ],
     }
@@ -357,7 +357,7 @@ def write_report(
 
 def _blank_table(results: list[dict[str, Any]], tier: Tier) -> list[str]:
     """The Table II section of the ``--unseen blank`` runs (none if there are none)."""
-    blank = [r for r in results if r.get("unseen", "keep") == "blank"]
+    blank = [r for r in results if unseen_of(r) == "blank"]
     if not blank:
         return []
     return [

@@ -26,6 +26,14 @@ def gather(actions: Any, agents: Sequence[str], who: str) -> list[Any]:
     return [actions[a] for a in agents]
 
 
+def plain_discrete(values: Sequence[Any]) -> np.ndarray | None:
+    """``values`` as ``int64`` when every one is a plain ``int`` in ``[0, 5)`` (the common case,
+    checked in plain Python), else ``None``: then the full checks below say what is wrong."""
+    if all(type(v) is int and 0 <= v < NUM_ACTIONS for v in values):
+        return np.array(values, dtype=np.int64)
+    return None
+
+
 def check_each_shape(
     values: Sequence[Any], agents: Sequence[str], item_shape: tuple[int, ...], who: str
 ) -> None:

@@ -12,7 +12,14 @@ from pettingzoo import AECEnv, ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec_wrapper
 from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
-from vmpe.actions import NUM_ACTIONS, check_continuous, check_discrete, check_each_shape, gather
+from vmpe.actions import (
+    NUM_ACTIONS,
+    check_continuous,
+    check_discrete,
+    check_each_shape,
+    gather,
+    plain_discrete,
+)
 from vmpe.core import OBS_TYPES, BatchedCore
 from vmpe.scenario import Scenario
 from vmpe.viewer import Viewer
@@ -195,10 +202,9 @@ class VmpeParallelEnv(ParallelEnv):
 
     def check_actions(self, values: list[Any], agents: list[str]) -> np.ndarray:
         """The actions ``values`` of ``agents`` as an array, or a ``ValueError`` saying why."""
-        if not self.continuous_actions and all(
-            type(v) is int and 0 <= v < NUM_ACTIONS for v in values
-        ):
-            return np.array(values, dtype=np.int64)  # the common case, in plain Python
+        plain = None if self.continuous_actions else plain_discrete(values)
+        if plain is not None:
+            return plain
         who = f"{self.metadata['name']}.step"
         check_each_shape(values, agents, (NUM_ACTIONS,) if self.continuous_actions else (), who)
         if self.continuous_actions:
