@@ -136,6 +136,8 @@ class ColorDetector:
             bg = np.array(self.background, dtype=np.int64)
             self._bg_lo = np.clip(bg - self.tolerance, 0, 255).astype(np.uint8)
             self._bg_hi = np.clip(bg + self.tolerance, 0, 255).astype(np.uint8)
+            # The background as one int32 RGBA pixel (opaque), for the exact-colour test.
+            self._bg_rgba = int(np.array([*self.background, 255], np.uint8).view(np.int32)[0])
         # Beyond 63 roles (exact colours only): sorted 24-bit colour keys, looked up by bisection.
         self._keys: np.ndarray | None = None
         if len(colours) > _MAX_BIT_ROLES:
@@ -184,7 +186,7 @@ class ColorDetector:
         else:
             # Most pixels are background: keep the others only, as (x, y) points. (Array methods
             # such as ``take`` here skip numpy's Python-level dispatch: this runs every frame.)
-            points = cv2.findNonZero(cv2.bitwise_not(cv2.inRange(image, self._bg_lo, self._bg_hi)))
+            points = cv2.findNonZero(self._foreground(image))
             if points is None:
                 return self._none, self._none, self._none, self._none_cls
             points = points.reshape(-1, 2)  # (N, 1, 2) in some OpenCV versions
@@ -201,10 +203,19 @@ class ColorDetector:
         bits &= tables[2].take(px[:, 2])
         # Tolerance boxes are disjoint (checked at construction), so at most one bit is set.
         cls = self._bits_to_class(bits)
-        keep = cls > 0
-        if not keep.all():
+        if np.count_nonzero(cls) < cls.size:  # some pixels have no role's colour
+            keep = cls > 0
             idx, x, y, cls = idx[keep], x[keep], y[keep], cls[keep]
         return idx, x, y, cls
+
+    def _foreground(self, image: np.ndarray) -> np.ndarray:
+        """``(H, W)`` uint8, nonzero where a pixel is not the background."""
+        if self.tolerance:
+            return cv2.bitwise_not(cv2.inRange(image, self._bg_lo, self._bg_hi))
+        # Exact background: each pixel as one int32 (RGBA) against the background's, a
+        # fraction of the cost of a three-channel range test.
+        pixels = cv2.cvtColor(image, cv2.COLOR_RGB2RGBA).view(np.int32)
+        return np.not_equal(pixels, self._bg_rgba).view(np.uint8)[..., 0]
 
     def _lookup_keys(self, px: np.ndarray) -> np.ndarray:
         """Class id of each ``(N, 3)`` pixel by exact colour (palettes beyond 63 roles)."""
@@ -269,7 +280,7 @@ class ColorDetector:
             # class id as label; the other roles' components are numbered after them.
             in_cc = self._cc_class.take(cls)
             n = len(self.roles) + 1
-            if in_cc.any():
+            if np.count_nonzero(in_cc):
                 cc, m = self._components(idx, x, y, in_cc, image.shape[:2])
                 comp = cc + self._label_base.take(cls)
                 n += m

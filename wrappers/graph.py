@@ -89,6 +89,8 @@ class TrackletGraphs:
         self._rows: np.ndarray | None = None
         self._complete_frames = 0  # latest frames in a row in which every track is present
         self._rows_cache = np.arange(0)
+        self._own_key: tuple[bytes, int] | None = None
+        self._own_flat = np.arange(0)
         self._ones_cache = np.ones((0, 0), dtype=np.float32)
 
     def feature_names(self) -> tuple[str, ...]:
@@ -110,14 +112,17 @@ class TrackletGraphs:
         whether every track is present in it (none left at zeros).
 
         The last row is padding (left as it is: zeros). Columns 0 and 1 hold "born" and "born
-        with a team role"; ``build`` turns them into the viewer's "self" and "teammate" columns
-        and fills the viewer's offsets ``dx, dy`` (zeros here).
+        with a team role"; ``build`` turns them into the viewer's "self" and "teammate" columns.
+        The offset columns ``dx, dy`` hold half of ``x, y``: ``build`` subtracts the viewer's
+        (halving is exact, so this is bit-identical to halving the difference).
         """
         body = rows[: len(state)]
-        body[:, : self._geo] = self._template[state.role]
-        body[:, self._geo : self._geo + _SEEN] = state.xy @ self._affine_for(height, width)
-        body[:, self._geo : self._geo + _SEEN] += self._offset
-        body[:, self._geo + _SEEN] = state.seen
+        g = self._geo
+        body[:, :g] = self._template.take(state.role, axis=0)
+        body[:, g : g + _SEEN] = state.xy @ self._affine_for(height, width)
+        body[:, g : g + _SEEN] += self._offset
+        body[:, g + _SEEN] = state.seen
+        np.multiply(body[:, g : g + 2], 0.5, out=body[:, g + _DX : g + _DX + 2])
         complete = state.all_born
         if not complete:
             body[~state.born] = 0.0
@@ -168,10 +173,10 @@ class TrackletGraphs:
         """
         assert self._rows is not None, "reset() first"
         t, a, k1 = len(state), ego.shape[0], self.k + 1
-        everyone = a == 0 or int(ego.min()) >= 0
+        everyone = -1 not in ego.tolist()
         all_born = state.all_born
         if everyone:
-            origin = state.xy[ego]
+            origin = state.xy.take(ego, axis=0)
         else:
             known = ego >= 0
             centre = np.array([(width - 1) / 2.0, (height - 1) / 2.0])
@@ -182,13 +187,13 @@ class TrackletGraphs:
             dist[:, ~state.born] = np.inf
         # Own track first; an agent whose track is unknown gets a padding row in its place.
         if everyone:
-            dist[self._agent_rows(a), ego] = -1.0
+            dist.put(self._own_entries(ego, t), -1.0)
         else:
             dist[np.flatnonzero(known), ego[known]] = -1.0
         order = dist.argsort(axis=1, kind="stable")[:, :k1]  # the method skips a dispatch
         if everyone and all_born and order.shape[1] == k1:
             # The common case: no padding, and each agent's own track is its first node.
-            nodes = self._rows[order]  # (A, K + 1, history, F)
+            nodes = self._rows.take(order, axis=0)  # (A, K + 1, history, F)
             nodes[:, 0, :, 1] = 0.0
             nodes[:, 1:, :, 0] = 0.0
             self._offsets(nodes, every_frame=self._complete_frames >= self.history)
@@ -201,7 +206,7 @@ class TrackletGraphs:
             index[~known, 1:] = index[~known, :-1]
             index[~known, 0] = t
         valid = index < t
-        nodes = self._rows[index]
+        nodes = self._rows.take(index, axis=0)
         own = (index == ego[:, None])[:, :, None]
         nodes[..., 0] *= own
         nodes[..., 1] *= ~own
@@ -213,26 +218,39 @@ class TrackletGraphs:
         )
 
     def _offsets(self, nodes: np.ndarray, every_frame: bool = False) -> None:
-        """Fill ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)`` from node 0 (own or padding).
+        """Turn the half positions in ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)`` into
+        offsets from node 0 (own or padding).
 
         ``every_frame``: every node has every frame (no zero frame), so no frame needs the
         check.
         """
         g = self._geo
-        xy, offset = nodes[..., g : g + 2], nodes[..., g + _DX : g + _DX + 2]
-        np.subtract(xy, xy[:, :1], out=offset)
-        offset *= 0.5
+        a, _, history, size = nodes.shape
+        # Subtracting a zero-padded copy of node 0 is one contiguous pass over ``nodes``; the
+        # other columns lose +0.0, which changes no value.
+        own = np.zeros((a, 1, history, size), dtype=np.float32)
+        own[..., g + _DX : g + _DX + 2] = nodes[:, :1, :, g + _DX : g + _DX + 2]
+        nodes -= own
         if not every_frame:
             # d_left + d_right is 1 in a frame that exists and 0 in a zero (missing) frame.
             exists = nodes[..., g + _LEFT] + nodes[..., g + _RIGHT] > 0.5
             exists &= exists[:, :1]
-            offset *= exists[..., None]
+            nodes[..., g + _DX : g + _DX + 2] *= exists[..., None]
 
     def _ones(self, a: int, k1: int) -> np.ndarray:
         """A fresh all-ones mask (copied from a cached one: cheaper than allocating)."""
         if self._ones_cache.shape != (a, k1):
             self._ones_cache = np.ones((a, k1), dtype=np.float32)
         return self._ones_cache.copy()
+
+    def _own_entries(self, ego: np.ndarray, t: int) -> np.ndarray:
+        """Flat indices of each agent's own entry ``(i, ego[i])`` in an ``(A, T)`` matrix (the
+        same as the last call's while the tracks of the agents stay the same)."""
+        key = (ego.tobytes(), t)
+        if key != self._own_key:
+            self._own_flat = np.arange(ego.shape[0]) * t + ego
+            self._own_key = key
+        return self._own_flat
 
     def _agent_rows(self, a: int) -> np.ndarray:
         if self._rows_cache.shape[0] != a:

@@ -18,7 +18,7 @@ any born track of the right role nearby). Detections beyond the track count are 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -47,6 +47,8 @@ class TrackState:
             track is matched twice in a row); used only by ``motion="constant_velocity"``.
         frame: frames seen since the tracks were created (0 on the first).
         role_names: the role vocabulary of the detections.
+        known_all_born: ``born.all()`` when the tracker already knows it, else ``None``; read
+            it as ``all_born``, which computes and keeps it when it is not known.
     """
 
     xy: np.ndarray
@@ -58,6 +60,7 @@ class TrackState:
     velocity: np.ndarray
     frame: int
     role_names: tuple[str, ...]
+    known_all_born: bool | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return int(self.role.shape[0])
@@ -65,7 +68,9 @@ class TrackState:
     @property
     def all_born(self) -> bool:
         """Whether every track is born."""
-        return bool(self.born.all())
+        if self.known_all_born is None:
+            object.__setattr__(self, "known_all_born", bool(self.born.all()))
+        return self.known_all_born
 
 
 def role_cost_matrix(role_distance: float | np.ndarray, n_roles: int) -> np.ndarray:
@@ -138,18 +143,21 @@ def update_tracks(
         )
     t, m = len(state), len(detections)
     # Rows are tracks, columns detections; zero padding to a square is the surrogate matches.
+    every_hit = False
     if t and m:
         origin = state.xy
         if motion == "constant_velocity":
             origin = origin + state.velocity * (state.missed + 1)[:, None]
         block = cdist(origin, detections.xy, "sqeuclidean")
-        block += role_cost[state.role[:, None], detections.roles]
+        # (Two takes: a fraction of the cost of the equivalent fancy index.)
+        block += role_cost.take(state.role, axis=0).take(detections.roles, axis=1)
         if not state.all_born:
             unborn = np.flatnonzero(~state.born)
             base = role_cost.max() if birth_cost is None else birth_cost
             # A tiny rising cost, so that the earliest unborn track is born first.
             block[unborn] = (base + 1e-3 * np.arange(unborn.size))[:, None]
         match = _nearest_if_distinct(block) if t <= m else None
+        every_hit = match is not None  # each track took a real detection
         if match is None:
             cost = block
             if t != m:
@@ -157,21 +165,24 @@ def update_tracks(
                 cost[:t, :m] = block
             # Rows come back as 0..size-1 in order: the first t columns are the tracks' matches.
             match = linear_sum_assignment(cost)[1][:t]
+            every_hit = t <= m or bool((match < m).all())
     else:
         match = np.full(t, m, dtype=np.int64)  # nothing to match: every track to a surrogate
-    hit = match < m
     if motion == "constant_velocity":
         velocity = state.velocity.copy()
     else:
         velocity = state.velocity  # unused: shared, never written
-    if hit.all():
+    if every_hit:
         xy, role = detections.xy[match], detections.roles[match]
+        hit = np.ones(t, dtype=bool)
         missed, detection, born = np.zeros(t, np.int64), match, hit
         if motion == "constant_velocity":
             again = state.seen
             velocity[again] = xy[again] - state.xy[again]
             velocity[~again] = 0.0
+        all_born: bool | None = True
     else:
+        hit = match < m
         det = match[hit]
         xy = state.xy.copy()
         xy[hit] = detections.xy[det]
@@ -184,8 +195,18 @@ def update_tracks(
             again = hit & state.seen
             velocity[again] = xy[again] - state.xy[again]
             velocity[hit & ~state.seen] = 0.0
+        all_born = True if state.known_all_born else None
     return TrackState(
-        xy, role, hit, born, missed, detection, velocity, state.frame + 1, state.role_names
+        xy,
+        role,
+        hit,
+        born,
+        missed,
+        detection,
+        velocity,
+        state.frame + 1,
+        state.role_names,
+        all_born,
     )
 
 
@@ -196,7 +217,8 @@ def _nearest_if_distinct(block: np.ndarray) -> np.ndarray | None:
     rows' minima, so one that reaches it is optimal: the common frame needs no solver.
     """
     nearest = block.argmin(axis=1)
-    if np.bincount(nearest, minlength=block.shape[1]).max() <= 1:
+    chosen = nearest.tolist()
+    if len(set(chosen)) == len(chosen):  # (a set of a few ints beats any numpy check here)
         return nearest
     return None
 

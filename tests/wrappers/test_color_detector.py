@@ -122,6 +122,27 @@ def test_empty_frame_and_no_background_mode() -> None:
     assert a.labels == b.labels and np.allclose(a.xy, b.xy)
 
 
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([(255, 255, 255), (0, 0, 0), (30, 200, 90)]))
+def test_background_shortcut_changes_no_class(seed: int, background: tuple[int, int, int]) -> None:
+    # Pixels one step off the background in one channel, the background itself, palette colours
+    # and random colours: skipping the background first must give the classes of a full pass.
+    rng = np.random.default_rng(seed)
+    near = [
+        np.clip(np.add(background, s * d), 0, 255) for s in (1, -1) for d in np.eye(3, dtype=int)
+    ]
+    choices = np.array([background, *near, *PALETTE.values()], dtype=np.uint8)
+    image = choices[rng.integers(len(choices), size=(40, 50))]
+    image[rng.random((40, 50)) < 0.1] = rng.integers(0, 256, (3,), dtype=np.uint8)
+    palette = {r: c for r, c in PALETTE.items() if c != background}
+    for tolerance in (0, 1):
+        if tolerance:
+            palette = {r: c for r, c in palette.items() if max(abs(np.subtract(c, background))) > 3}
+        fast = ColorDetector(palette, tolerance=tolerance, background=background)
+        full = ColorDetector(palette, tolerance=tolerance, background=None)
+        assert np.array_equal(fast.classify(image), full.classify(image))
+
+
 def test_classify_gives_palette_class_ids() -> None:
     image = draw_scene(np.array([[20.0, 20.0]]), [3.0], [PALETTE["agent_2"]])
     labels = ColorDetector(PALETTE).classify(image)

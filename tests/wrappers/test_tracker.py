@@ -158,6 +158,7 @@ def test_all_born_is_the_born_flags_all_along() -> None:
     frames = [[[10, 10]], [[60, 60], [11, 10]], [], [[12, 10], [61, 60], [30, 70]], [[13, 10]]]
     for xy in frames:
         state = tracker.update(dets(xy))
+        assert state.known_all_born in (None, bool(state.born.all())), xy
         assert state.all_born == bool(state.born.all()), xy
     assert state.all_born
     assert TrackState(*[getattr(state, f) for f in TrackState.__slots__]).all_born
