@@ -64,6 +64,8 @@ class BatchedCore:
         self.steps = np.zeros(num_envs, dtype=np.int64)
         # (pos bytes, pairwise_distance(pos)) after the last step: the next step starts there.
         self._last_pairwise: tuple[bytes, tuple[np.ndarray, np.ndarray]] | None = None
+        # (pos bytes, world_to_pixel(pos)): a frame's render and ground truth map it once.
+        self._last_pixels: tuple[bytes, np.ndarray] | None = None
         self.rngs: list[np.random.Generator | None] = [None] * num_envs
         self._ids = np.arange(self.spec.num_entities)
 
@@ -109,13 +111,22 @@ class BatchedCore:
     # ---------------------------------------------------------------------------- rendering
     def pixel_positions(self) -> np.ndarray:
         """Entity centres in pixel coordinates, ``(B, E, 2)``."""
-        return self.camera.world_to_pixel(self.pos)
+        return self._pixels().copy()
+
+    def _pixels(self) -> np.ndarray:
+        """``camera.world_to_pixel(self.pos)``, shared (not to be written): the last one while
+        ``pos`` holds the same values, else computed anew."""
+        key = self.pos.tobytes()
+        last = self._last_pixels
+        if last is None or last[0] != key:
+            last = self._last_pixels = (key, self.camera.world_to_pixel(self.pos))
+        return last[1]
 
     def render(self, out: np.ndarray | None = None) -> np.ndarray:
         """RGB images of every env, ``(B, H, W, 3)`` uint8 (into ``out`` when given)."""
         if out is None:
             out = np.empty((self.num_envs, self.camera.height, self.camera.width, 3), np.uint8)
-        return self._draw_rgb(self.pixel_positions(), out)
+        return self._draw_rgb(self._pixels(), out)
 
     def render_labels(self) -> np.ndarray:
         """Per-pixel class ids ``(B, H, W)`` (index into ``class_names``), same rasteriser.
@@ -123,7 +134,7 @@ class BatchedCore:
         ``uint8``, or ``uint16`` when a team is so big that there are more than 256 classes.
         """
         out = np.empty((self.num_envs, self.camera.height, self.camera.width, 1), self.label_dtype)
-        return self._draw_labels(self.pixel_positions(), out)[..., 0]
+        return self._draw_labels(self._pixels(), out)[..., 0]
 
     @property
     def label_dtype(self) -> type[np.unsignedinteger]:
@@ -132,7 +143,7 @@ class BatchedCore:
 
     def objects(self, b: int) -> dict[str, Any]:
         """Ground truth of env ``b``: ids, roles, pixel centres and visibility of every entity."""
-        xy = self.camera.world_to_pixel(self.pos[b])
+        xy = self._pixels()[b].copy()
         return {
             "id": self._ids.copy(),
             "role": self.spec.roles,

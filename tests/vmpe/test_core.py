@@ -97,6 +97,11 @@ def test_render_follows_positions_written_by_hand() -> None:
     colour = np.asarray(env.unwrapped.palette["agent_0"], np.uint8)
     assert not np.all(image == colour, axis=-1).any()
     assert not core.objects(0)["visible"][0]
+    # The ground truth and pixel positions handed out are copies: writing them changes no frame.
+    core.objects(0)["xy"][:] = 40.0
+    core.pixel_positions()[:] = 40.0
+    assert np.array_equal(core.render()[0], image)
+    assert np.array_equal(core.objects(0)["xy"], core.camera.world_to_pixel(core.pos[0]))
 
 
 def test_label_ids_stay_distinct_for_big_teams() -> None:
