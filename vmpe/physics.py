@@ -94,7 +94,7 @@ def discrete_to_force(actions: np.ndarray, accel: np.ndarray) -> np.ndarray:
 
     ``actions`` has shape ``(batch, agents)``; ``accel`` has shape ``(agents,)``.
     """
-    return DISCRETE_DIRECTIONS[actions] * accel[None, :, None]
+    return DISCRETE_DIRECTIONS.take(actions, axis=0) * accel[:, None]
 
 
 def continuous_to_force(actions: np.ndarray, accel: np.ndarray) -> np.ndarray:

@@ -173,8 +173,8 @@ def update_tracks(
     else:
         velocity = state.velocity  # unused: shared, never written
     if every_hit:
-        xy, role = detections.xy[match], detections.roles[match]
-        hit = np.ones(t, dtype=bool)
+        xy, role = detections.xy.take(match, axis=0), detections.roles.take(match)
+        hit = match < m  # all true
         missed, detection, born = np.zeros(t, np.int64), match, hit
         if motion == "constant_velocity":
             again = state.seen
