@@ -41,3 +41,30 @@ def test_ppo_trains_on_mpe2_at_a_tiny_budget() -> None:
     obs, _, _, _ = venv.step(model.predict(obs)[0])
     assert obs.shape == (6, 4, 64, 64)
     venv.close()
+
+
+def test_tracklets_gcn_trains_on_mpe2_through_render() -> None:
+    from mpe2 import simple_spread_v3
+
+    from wrappers import ColorDetector, SemanticTrackletWrapper, ego_by_order
+
+    def make() -> SemanticTrackletWrapper:
+        env = simple_spread_v3.parallel_env(N=3, max_cycles=10, render_mode="rgb_array")
+        palette = {"agent": (70, 70, 170), "landmark": (50, 50, 50)}
+        return SemanticTrackletWrapper(
+            env,
+            ColorDetector(palette, min_area=20),
+            ego=ego_by_order("agent", env.possible_agents),
+            image_source="render",
+            k=5,
+        )
+
+    venv = make_pettingzoo_vec_env(make, num_envs=2, seed=0)
+    assert venv.num_envs == 6
+    model = make_model("gcn", venv, PPOConfig(n_steps=10, minibatches=2, n_epochs=1), seed=0)
+    model.learn(total_timesteps=120)
+    assert model.num_timesteps >= 120
+    obs = venv.reset()
+    assert obs["nodes"].shape == (6, 6, venv.observation_space["nodes"].shape[-1])
+    assert obs["mask"].shape == (6, 6) and np.all(obs["mask"][:, 0] == 1)
+    venv.close()
