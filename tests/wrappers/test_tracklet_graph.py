@@ -46,6 +46,18 @@ def test_own_node_first_then_nearest_with_self_teammate_and_role_columns() -> No
     assert cat[1].tolist() == [[1, 0, 0], [0, 0, 1], [0, 1, 0], [0, 0, 1]]
 
 
+def test_each_build_puts_the_agents_current_own_tracks_first() -> None:
+    # The own entries are cached between frames: a change of the agents' tracks must be seen.
+    graphs = make(k=2, history=1)
+    state = state_of([[10, 10], [70, 10], [40, 70]], [0, 1, 2])
+    graphs.reset(state, 84, 84)
+    for ego in ([0, 1], [1, 0], [2, 0], [1, 0]):
+        nodes, _, index = graphs.build(state, np.array(ego), 84, 84)
+        assert index[:, 0].tolist() == ego
+        assert frame(nodes, graphs)["cat"][:, 0, 0].tolist() == [1, 1]  # "self"
+        assert np.all(frame(nodes, graphs)["offset"][:, 0] == 0)
+
+
 def test_offsets_are_from_the_viewers_own_node_in_each_frame() -> None:
     graphs = make(k=2, history=2)
     state = state_of([[0, 0], [83, 0], [83, 83]], [0, 1, 2])
