@@ -47,8 +47,9 @@ class TrackState:
             track is matched twice in a row); used only by ``motion="constant_velocity"``.
         frame: frames seen since the tracks were created (0 on the first).
         role_names: the role vocabulary of the detections.
-        known_all_born: ``born.all()`` when the tracker already knows it, else ``None``; read
-            it as ``all_born``, which computes and keeps it when it is not known.
+
+    ``all_born`` is kept once known (the tracker sets it when it knows it for free); it is not a
+    constructor argument, so ``dataclasses.replace`` never carries a stale one over.
     """
 
     xy: np.ndarray
@@ -60,7 +61,7 @@ class TrackState:
     velocity: np.ndarray
     frame: int
     role_names: tuple[str, ...]
-    known_all_born: bool | None = field(default=None, repr=False)
+    _known_all_born: bool | None = field(default=None, init=False, repr=False)
 
     def __len__(self) -> int:
         return int(self.role.shape[0])
@@ -68,9 +69,9 @@ class TrackState:
     @property
     def all_born(self) -> bool:
         """Whether every track is born."""
-        if self.known_all_born is None:
-            object.__setattr__(self, "known_all_born", bool(self.born.all()))
-        return self.known_all_born
+        if self._known_all_born is None:
+            object.__setattr__(self, "_known_all_born", bool(self.born.all()))
+        return self._known_all_born
 
 
 def role_cost_matrix(role_distance: float | np.ndarray, n_roles: int) -> np.ndarray:
@@ -195,19 +196,13 @@ def update_tracks(
             again = hit & state.seen
             velocity[again] = xy[again] - state.xy[again]
             velocity[hit & ~state.seen] = 0.0
-        all_born = True if state.known_all_born else None
-    return TrackState(
-        xy,
-        role,
-        hit,
-        born,
-        missed,
-        detection,
-        velocity,
-        state.frame + 1,
-        state.role_names,
-        all_born,
+        all_born = True if state._known_all_born else None
+    out = TrackState(
+        xy, role, hit, born, missed, detection, velocity, state.frame + 1, state.role_names
     )
+    if all_born is not None:
+        object.__setattr__(out, "_known_all_born", all_born)
+    return out
 
 
 def _nearest_if_distinct(block: np.ndarray) -> np.ndarray | None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -158,10 +160,13 @@ def test_all_born_is_the_born_flags_all_along() -> None:
     frames = [[[10, 10]], [[60, 60], [11, 10]], [], [[12, 10], [61, 60], [30, 70]], [[13, 10]]]
     for xy in frames:
         state = tracker.update(dets(xy))
-        assert state.known_all_born in (None, bool(state.born.all())), xy
         assert state.all_born == bool(state.born.all()), xy
     assert state.all_born
-    assert TrackState(*[getattr(state, f) for f in TrackState.__slots__]).all_born
+    fields = [getattr(state, f.name) for f in dataclasses.fields(TrackState) if f.init]
+    assert TrackState(*fields).all_born
+    # A state changed by hand never keeps the old answer.
+    unborn = dataclasses.replace(state, born=np.array([True, False, True]))
+    assert state.all_born and not unborn.all_born
 
 
 def test_update_is_pure_and_state_is_shareable() -> None:
