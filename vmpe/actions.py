@@ -17,17 +17,11 @@ def gather(actions: Any, agents: Sequence[str], who: str) -> list[Any]:
             f"{who}: actions must be a dict mapping agent names to actions, "
             f"got {type(actions).__name__}"
         )
-    if len(actions) == len(agents):
-        # As many actions as agents and each agent has one: then no name is unknown.
-        try:
-            return [actions[a] for a in agents]
-        except KeyError:
-            pass
-    unknown = [a for a in actions if a not in agents]
-    if unknown:
-        raise ValueError(f"{who}: unknown agent(s) {unknown}; live agents are {list(agents)}")
-    missing = [a for a in agents if a not in actions]
-    if missing:
+    if actions.keys() != set(agents):  # one C-level comparison in the common case
+        unknown = [a for a in actions if a not in agents]
+        if unknown:
+            raise ValueError(f"{who}: unknown agent(s) {unknown}; live agents are {list(agents)}")
+        missing = [a for a in agents if a not in actions]
         raise ValueError(f"{who}: missing action(s) for {missing}; every live agent must act")
     return [actions[a] for a in agents]
 

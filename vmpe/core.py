@@ -6,7 +6,7 @@ class; a single env is a batch of one.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -62,10 +62,10 @@ class BatchedCore:
         self.pos = np.zeros(shape)
         self.vel = np.zeros(shape)
         self.steps = np.zeros(num_envs, dtype=np.int64)
-        # (pos bytes, pairwise_distance(pos)) after the last step: the next step starts there.
-        self._last_pairwise: tuple[bytes, tuple[np.ndarray, np.ndarray]] | None = None
-        # (pos bytes, world_to_pixel(pos)): a frame's render and ground truth map it once.
-        self._last_pixels: tuple[bytes, np.ndarray] | None = None
+        # Values computed from ``pos`` (pairwise distances, pixel centres) and the bytes of the
+        # ``pos`` they were computed from: see ``_of_positions``.
+        self._derived_key: bytes | None = None
+        self._derived: dict[str, Any] = {}
         self.rngs: list[np.random.Generator | None] = [None] * num_envs
         self._ids = np.arange(self.spec.num_entities)
 
@@ -83,23 +83,27 @@ class BatchedCore:
         """Advance every env by one step under agent forces ``(B, N, 2)``; return team rewards."""
         force = np.zeros(self.pos.shape)  # (np.zeros_like costs a Python-level dispatch)
         force[:, : self.num_agents] = agent_force
-        pairwise = self._pairwise_distance()
+        # The distances after the last step, unless a reset or a hand-made change came since.
+        pairwise = self._of_positions("pairwise", physics.pairwise_distance)
         scripted = self.scenario.scripted_force(self.pos, *pairwise, self.rngs)
         if scripted is not None:
             force += scripted
         self.pos, self.vel = physics.step(self.pos, self.vel, force, self.spec, pairwise)
         self.steps += 1
-        pairwise = physics.pairwise_distance(self.pos)
-        self._last_pairwise = (self.pos.tobytes(), pairwise)
+        pairwise = self._of_positions("pairwise", physics.pairwise_distance)
         return self.scenario.reward(self.pos, pairwise[1])
 
-    def _pairwise_distance(self) -> tuple[np.ndarray, np.ndarray]:
-        """``physics.pairwise_distance(self.pos)``: the last step's, if ``pos`` still holds the
-        same values (no reset or outside change since), else computed anew."""
-        last = self._last_pairwise
-        if last is not None and last[0] == self.pos.tobytes():
-            return last[1]
-        return physics.pairwise_distance(self.pos)
+    def _of_positions(self, name: str, compute: Callable[[np.ndarray], Any]) -> Any:
+        """``compute(self.pos)``, shared (not to be written), computed once while ``pos`` holds
+        the same values: a step starts from the last step's distances, and a frame's render and
+        ground truth map the same positions to pixels. Keyed on the bytes of ``pos``, so a
+        reset or a change in place is seen."""
+        key = self.pos.tobytes()
+        if key != self._derived_key:
+            self._derived_key, self._derived = key, {}
+        if name not in self._derived:
+            self._derived[name] = compute(self.pos)
+        return self._derived[name]
 
     def action_force(self, actions: np.ndarray, continuous: bool) -> np.ndarray:
         """Forces ``(B, N, 2)`` from validated actions (``(B, N)`` ints or ``(B, N, 5)`` floats)."""
@@ -114,13 +118,8 @@ class BatchedCore:
         return self._pixels().copy()
 
     def _pixels(self) -> np.ndarray:
-        """``camera.world_to_pixel(self.pos)``, shared (not to be written): the last one while
-        ``pos`` holds the same values, else computed anew."""
-        key = self.pos.tobytes()
-        last = self._last_pixels
-        if last is None or last[0] != key:
-            last = self._last_pixels = (key, self.camera.world_to_pixel(self.pos))
-        return last[1]
+        """``camera.world_to_pixel(self.pos)``, shared (not to be written)."""
+        return self._of_positions("pixels", self.camera.world_to_pixel)
 
     def render(self, out: np.ndarray | None = None) -> np.ndarray:
         """RGB images of every env, ``(B, H, W, 3)`` uint8 (into ``out`` when given)."""

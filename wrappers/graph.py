@@ -89,8 +89,6 @@ class TrackletGraphs:
         self._rows: np.ndarray | None = None
         self._complete_frames = 0  # latest frames in a row in which every track is present
         self._rows_cache = np.arange(0)
-        self._own_key: tuple[bytes, int] | None = None
-        self._own_flat = np.arange(0)
         self._ones_cache = np.ones((0, 0), dtype=np.float32)
 
     def feature_names(self) -> tuple[str, ...]:
@@ -187,7 +185,7 @@ class TrackletGraphs:
             dist[:, ~state.born] = np.inf
         # Own track first; an agent whose track is unknown gets a padding row in its place.
         if everyone:
-            dist.put(self._own_entries(ego, t), -1.0)
+            dist.put(self._agent_rows(a) * t + ego, -1.0)  # (i, ego[i]), flat
         else:
             dist[np.flatnonzero(known), ego[known]] = -1.0
         order = dist.argsort(axis=1, kind="stable")[:, :k1]  # the method skips a dispatch
@@ -242,15 +240,6 @@ class TrackletGraphs:
         if self._ones_cache.shape != (a, k1):
             self._ones_cache = np.ones((a, k1), dtype=np.float32)
         return self._ones_cache.copy()
-
-    def _own_entries(self, ego: np.ndarray, t: int) -> np.ndarray:
-        """Flat indices of each agent's own entry ``(i, ego[i])`` in an ``(A, T)`` matrix (the
-        same as the last call's while the tracks of the agents stay the same)."""
-        key = (ego.tobytes(), t)
-        if key != self._own_key:
-            self._own_flat = np.arange(ego.shape[0]) * t + ego
-            self._own_key = key
-        return self._own_flat
 
     def _agent_rows(self, a: int) -> np.ndarray:
         if self._rows_cache.shape[0] != a:

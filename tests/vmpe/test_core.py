@@ -69,7 +69,7 @@ def test_reused_distances_follow_positions_changed_between_steps(task: str) -> N
         core.reset([0, 1], [4, 5])
     for t in range(12):
         force = rng.normal(0.0, 1.0, (2, cores[0].num_agents, 2))
-        cores[1]._last_pairwise = None  # never reuse
+        cores[1]._derived_key = None  # never reuse
         rewards = [core.step(force) for core in cores]
         assert np.array_equal(rewards[0], rewards[1])
         assert np.array_equal(cores[0].pos, cores[1].pos)

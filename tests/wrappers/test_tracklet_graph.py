@@ -47,7 +47,7 @@ def test_own_node_first_then_nearest_with_self_teammate_and_role_columns() -> No
 
 
 def test_each_build_puts_the_agents_current_own_tracks_first() -> None:
-    # The own entries are cached between frames: a change of the agents' tracks must be seen.
+    # Each build puts the agents' current own tracks first, whatever the last build's were.
     graphs = make(k=2, history=1)
     state = state_of([[10, 10], [70, 10], [40, 70]], [0, 1, 2])
     graphs.reset(state, 84, 84)
