@@ -206,7 +206,7 @@ def make_pettingzoo_vec_env(
     """A PettingZoo ParallelEnv as an SB3 VecEnv with one slot per (copy, agent) (SuperSuit).
 
     ``env_fn()`` must give an env whose agents share observation and action spaces and live
-    and die together (e.g. ``PixelObservation(mpe2.simple_spread_v3.parallel_env(...))``).
+    and die together (e.g. ``PixelObservation(mpe2.simple_spread_v4.parallel_env(...))``).
     """
     env = env_fn()
     if not isinstance(env, MarkTruncation | PixelObservation):

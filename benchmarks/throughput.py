@@ -84,12 +84,12 @@ def parallel_loop(env, render: Callable[[], None] | None = None) -> Callable[[in
 
 def mpe2_rates(budget: Budget) -> dict[str, dict[str, float]]:
     """mpe2's vector-only step rate and its step + render + resize rate."""
-    from mpe2 import simple_spread_v3, simple_tag_v3
+    from mpe2 import simple_spread_v4, simple_tag_v4
 
     rates: dict[str, dict[str, float]] = {}
     for name, make in (
-        ("simple_spread_v3 N=3", lambda **kw: simple_spread_v3.parallel_env(N=3, **kw)),
-        ("simple_tag_v3 (3 vs 1)", lambda **kw: simple_tag_v3.parallel_env(**kw)),
+        ("simple_spread_v4 N=3", lambda **kw: simple_spread_v4.parallel_env(N=3, **kw)),
+        ("simple_tag_v4 (3 vs 1)", lambda **kw: simple_tag_v4.parallel_env(**kw)),
     ):
         vectors = median_rate(parallel_loop(make()), 200, budget)
         env = make(render_mode="rgb_array")
@@ -194,7 +194,7 @@ def main() -> None:
     vector = vmpe_vector_rates(budget)
     pipeline_us, wrapped = tracklet_rates(budget)
     memory = measure_memory()
-    spread = peer["simple_spread_v3 N=3"]
+    spread = peer["simple_spread_v4 N=3"]
 
     print(f"# vmpe throughput, {datetime.date.today()}, {machine()}")
     print(
@@ -218,7 +218,7 @@ def main() -> None:
     for name, rate in wrapped.items():
         print(f"| vmpe single env {name} in SemanticTrackletWrapper | {rate:,.0f} |")
     nav3 = single["navigation N=3"]
-    tag = peer["simple_tag_v3 (3 vs 1)"]
+    tag = peer["simple_tag_v4 (3 vs 1)"]
     print("\n| ratio | value | target |\n|---|---:|---:|")
     print(
         f"| single env pixels / mpe2 pixels (navigation vs simple_spread N=3) | "

@@ -31,7 +31,7 @@ def table_rows(out: str) -> list[list[str]]:
 def test_throughput_benchmark_quick_run_prints_its_table() -> None:
     out = run_script("benchmarks/throughput.py", "--quick")
     assert "| vmpe vector env navigation N=3, num_envs=256, pixels |" in out
-    assert "mpe2 simple_spread_v3 N=3: step only (vectors)" in out
+    assert "mpe2 simple_spread_v4 N=3: step only (vectors)" in out
     assert "peak resident memory" in out
 
 

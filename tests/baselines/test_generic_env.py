@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-import pytest
+from mpe2 import simple_spread_v4
 from pettingzoo import ParallelEnv
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecEnv
@@ -15,18 +15,17 @@ from baselines.envs import PixelObservation, make_pettingzoo_vec_env
 from baselines.policies import make_model
 from wrappers import ColorDetector, SemanticTrackletWrapper, ego_by_order
 
-simple_spread_v3 = pytest.importorskip("mpe2.simple_spread_v3")
 # mpe2 draws every agent in one colour and every landmark in another.
 MPE2_PALETTE = {"agent": (70, 70, 170), "landmark": (50, 50, 50)}
 
 
 def make_spread() -> PixelObservation:
-    env = simple_spread_v3.parallel_env(N=3, max_cycles=10, render_mode="rgb_array")
+    env = simple_spread_v4.parallel_env(N=3, max_cycles=10, render_mode="rgb_array")
     return PixelObservation(env, image_source="render", image_size=64)
 
 
 def make_tracklets() -> SemanticTrackletWrapper:
-    env = simple_spread_v3.parallel_env(N=3, max_cycles=10, render_mode="rgb_array")
+    env = simple_spread_v4.parallel_env(N=3, max_cycles=10, render_mode="rgb_array")
     detector = ColorDetector(MPE2_PALETTE, min_area=20)
     ego = ego_by_order("agent", env.possible_agents)
     return SemanticTrackletWrapper(env, detector, ego=ego, image_source="render", k=5)

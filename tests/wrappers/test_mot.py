@@ -1,4 +1,4 @@
-"""MotCounter: hand-made cases, and agreement with motmetrics where it is installed."""
+"""MotCounter: hand-made cases, and agreement with motmetrics (a test dependency)."""
 
 from __future__ import annotations
 
@@ -35,7 +35,8 @@ def test_an_old_correspondence_is_kept_over_a_closer_newcomer() -> None:
 
 
 def test_agrees_with_motmetrics_on_random_sequences() -> None:
-    mm = pytest.importorskip("motmetrics")
+    import motmetrics as mm
+
     rng = np.random.default_rng(0)
     for _ in range(10):
         acc = mm.MOTAccumulator(auto_id=True)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from mpe2 import simple_spread_v4
 
 from wrappers import (
     ColorDetector,
@@ -17,8 +18,6 @@ from wrappers import (
     SemanticTrackletWrapper,
     ego_by_order,
 )
-
-simple_spread_v3 = pytest.importorskip("mpe2.simple_spread_v3")
 
 MPE2_PALETTE = {"agent": (70, 70, 170), "landmark": (50, 50, 50)}
 
@@ -33,7 +32,7 @@ def mpe2_truth(raw) -> np.ndarray:
 
 
 def make_wrapped() -> SemanticTrackletWrapper:
-    env = simple_spread_v3.parallel_env(N=3, render_mode="rgb_array", max_cycles=25)
+    env = simple_spread_v4.parallel_env(N=3, render_mode="rgb_array", max_cycles=25)
     return SemanticTrackletWrapper(
         env,
         ColorDetector(MPE2_PALETTE, min_area=20),
@@ -69,7 +68,7 @@ def test_mpe2_tracks_follow_the_true_entities() -> None:
 
 
 def test_mpe2_vector_observations_need_another_image_source() -> None:
-    env = simple_spread_v3.parallel_env(N=3, render_mode="rgb_array")
+    env = simple_spread_v4.parallel_env(N=3, render_mode="rgb_array")
     with pytest.raises(TypeError, match="SemanticTrackletWrapper: observations of 'agent_0'"):
         SemanticTrackletWrapper(
             env, ColorDetector(MPE2_PALETTE), ego=ego_by_order("agent", env.possible_agents)
@@ -77,7 +76,7 @@ def test_mpe2_vector_observations_need_another_image_source() -> None:
 
 
 def test_mpe2_segmentation_from_colours() -> None:
-    env = simple_spread_v3.parallel_env(N=3, render_mode="rgb_array", max_cycles=5)
+    env = simple_spread_v4.parallel_env(N=3, render_mode="rgb_array", max_cycles=5)
     seg = SegmentationWrapper(env, MPE2_PALETTE, image_source="render", image_shape=(700, 700))
     obs, _ = seg.reset(seed=0)
     labels = obs["agent_0"][0]

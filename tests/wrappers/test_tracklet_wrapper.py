@@ -272,9 +272,9 @@ def test_bad_envs_and_detectors_are_named() -> None:
 
 
 def test_spaces_feed_stable_baselines3_extractors() -> None:
-    torch = pytest.importorskip("torch")
-    torch_layers = pytest.importorskip("stable_baselines3.common.torch_layers")
-    preprocessing = pytest.importorskip("stable_baselines3.common.preprocessing")
+    import torch
+    from stable_baselines3.common import preprocessing, torch_layers
+
     for obs_format in ("dict", "box"):
         env = wrap(make_task("cooperative_push_v0", N=3), obs_format=obs_format)
         obs, _ = env.reset(seed=0)
