@@ -212,14 +212,16 @@ class VmpeParallelEnv(ParallelEnv):
         return check_discrete(values, (len(values),), who)
 
     def _observe(self) -> tuple[dict[str, Any], dict[str, Any]]:
+        # Each agent gets its own arrays and its own info dict, as in PettingZoo's envs: a
+        # change a user makes to one agent's observation never reaches another's.
         if self.obs_type == "rgb":
             image = self._current_image()
-            observations = dict.fromkeys(self.agents, image)
+            observations = {a: image.copy() for a in self.agents}
         else:
-            vectors = self.core.state_observations()[0]
+            vectors = self.core.state_observations()[0]  # a fresh array: one row per agent
             observations = {a: vectors[i] for i, a in enumerate(self.possible_agents)}
-        info = {"objects": self.core.objects(0)}
-        return observations, dict.fromkeys(self.agents, info)
+        infos = {a: {"objects": self.core.objects(0)} for a in self.agents}
+        return observations, infos
 
     def _current_image(self) -> np.ndarray:
         # Rendered at most once per step and shared by every agent; a new array each step, so

@@ -26,7 +26,8 @@ class SegmentationWrapper(ObservationWrapperBase):
     Classes are ``("background", *palette)``: class 0 is everything that is no palette role.
     The labels come from the env's ground-truth label map when it has one (``label_fn``, by
     default ``env.unwrapped.render_labels`` where it exists, as in vmpe), else from colour
-    thresholds of the palette on the shared image. Every agent gets the same array.
+    thresholds of the palette on the shared image. Every agent gets the same values, in an
+    array of its own.
 
     Observation space of every agent (channel-first):
 
@@ -164,7 +165,7 @@ class SegmentationWrapper(ObservationWrapperBase):
                 out = out * np.uint8(self.on_value)
         else:
             out = labels[None]
-        return dict.fromkeys(obs, out)
+        return {agent: out.copy() for agent in obs}  # each agent its own array
 
     def reset(
         self, seed: int | None = None, options: dict[str, Any] | None = None

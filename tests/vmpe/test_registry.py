@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import importlib
 import subprocess
 import sys
 import textwrap
+import warnings
 from pathlib import Path
 
 import gymnasium
@@ -27,8 +29,14 @@ def test_ids() -> None:
 
 
 def test_register_all_is_idempotent() -> None:
-    vmpe.register_all()
-    vmpe.register_all()
+    registries = (gymnasium.registry, pettingzoo.parallel_registry, pettingzoo.aec_registry)
+    before = [{env_id: r[env_id] for env_id in GYM_IDS} for r in registries]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # re-registering would warn "Overriding environment"
+        vmpe.register_all()
+        vmpe.register_all()
+    for registry, specs in zip(registries, before, strict=True):
+        assert all(registry[env_id] is spec for env_id, spec in specs.items())
     assert {k for k in gymnasium.registry if k.startswith("vmpe/")} == set(vmpe.ENV_IDS)
 
 
@@ -69,7 +77,7 @@ def test_gymnasium_make(env_id: str, n: int) -> None:
     assert obs.shape == (84, 84, 3) and "objects" in info
     assert env.unwrapped.par_env.possible_agents == [f"agent_{i}" for i in range(n)]
     assert np.isfinite(reward) and not terminated and not truncated
-    assert env.spec.id == env_id
+    assert env.unwrapped.par_env.metadata["name"] == GYM_IDS[env_id]  # the id's own task
 
 
 def test_gymnasium_make_without_prior_import(tmp_path: Path) -> None:
@@ -104,7 +112,7 @@ def test_gymnasium_make_without_prior_import(tmp_path: Path) -> None:
 @pytest.mark.parametrize("task", MODULES)
 def test_task_modules(task: str) -> None:
     mod = getattr(vmpe, task)
-    assert mod is MODULES[task]
+    assert mod is importlib.import_module(f"vmpe.{task}")  # the submodule itself
     for name in ("parallel_env", "env", "raw_env"):
         assert callable(getattr(mod, name))
     assert mod.__doc__ and f"from vmpe import {task}" in mod.__doc__  # the card

@@ -192,3 +192,6 @@ def test_partial_set_attr_is_refused() -> None:
         venv.set_attr("max_cycles", 5, indices=[0])
     venv.set_attr("max_cycles", 5)
     assert venv.get_attr("max_cycles", indices=[1]) == [5]
+    venv.reset()
+    dones = [venv.step(np.zeros(venv.num_envs, dtype=np.int64))[2].all() for _ in range(5)]
+    assert dones == [False, False, False, False, True]  # the episodes now end after 5 steps

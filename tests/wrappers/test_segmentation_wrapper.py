@@ -27,7 +27,7 @@ def test_parallel_api_on_every_vmpe_task(task: str, one_hot: bool) -> None:
 def test_label_map_and_colour_thresholds_agree_with_the_image(task: str) -> None:
     labelled = SegmentationWrapper(make_task(task, N=6))
     coloured = SegmentationWrapper(make_task(task, N=6), label_fn=None)
-    assert labelled.label_fn is not None and coloured.label_fn is None
+    assert labelled.label_fn == labelled.unwrapped.render_labels  # "auto" found the label map
     assert labelled.classes == ("background", *labelled.unwrapped.palette)
     a, _ = labelled.reset(seed=4)
     b, _ = coloured.reset(seed=4)
