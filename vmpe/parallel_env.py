@@ -61,6 +61,11 @@ def agent_action_space(continuous: bool) -> spaces.Space:
     return spaces.Discrete(NUM_ACTIONS)
 
 
+def own_copy(objects: dict[str, Any]) -> dict[str, Any]:
+    """A copy of a ground-truth dict whose arrays are copies too (its tuples are immutable)."""
+    return {k: v.copy() if isinstance(v, np.ndarray) else v for k, v in objects.items()}
+
+
 COMMON_ARGS = ("N", "max_cycles", "continuous_actions", "obs_type", "image_size", "render_mode")
 
 
@@ -220,7 +225,8 @@ class VmpeParallelEnv(ParallelEnv):
         else:
             vectors = self.core.state_observations()[0]  # a fresh array: one row per agent
             observations = {a: vectors[i] for i, a in enumerate(self.possible_agents)}
-        infos = {a: {"objects": self.core.objects(0)} for a in self.agents}
+        objects = self.core.objects(0)
+        infos = {a: {"objects": own_copy(objects)} for a in self.agents}
         return observations, infos
 
     def _current_image(self) -> np.ndarray:

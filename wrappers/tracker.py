@@ -2,23 +2,27 @@
 
 Given the tracks of frame ``t - 1`` and the detections of frame ``t``, the assignment minimises
 the sum of ``||c_track - c_detection||^2 + d(role_track, role_detection)`` (Eq. tracking of Liu
-et al., IROS 2021). The problem is unbalanced (as many tracks as objects seen so far, as many
-detections as found now); zero-cost surrogate rows or columns make it square, and
-``scipy.optimize.linear_sum_assignment`` solves it (unless each track's cheapest detection is a
-different one: that choice is then already optimal). A track matched to a detection takes its role
-and position; a track matched to a surrogate keeps its last role and position and is flagged as
-not seen. A detection matched to a surrogate (more detections than tracks) is dropped.
+et al., IROS 2021) over the pairs inside a gate, and ``scipy.optimize.linear_sum_assignment``
+solves it. The problem is unbalanced (as many tracks as objects seen so far, as many detections
+as found now): as in the paper, as many tracks as possible take a detection, and the others are
+matched to surrogates; a track matched to a surrogate keeps its last role and position and is
+flagged as not seen, and a detection no track takes is dropped.
+
+The gate, as in SORT's IoU threshold: a track never takes a detection of a role whose role
+distance is infinite (by default every other role: roles never change), nor one farther than
+``max_distance`` pixels per frame since the track was last seen. It is missed instead.
 
 Tracks are created from the first frame's detections, in the detector's order; their number is
 then fixed for the episode. With ``n_tracks`` given instead, there are always ``n_tracks`` tracks:
 the first frame's detections fill the first ones, the others are "unborn" and each is born at the
 first detection that no born track takes (an unborn track costs ``birth_cost`` to match, more than
-any born track of the right role nearby). Detections beyond the track count are dropped.
+any born track of the right role nearby, and is outside no gate). Detections beyond the track
+count are dropped.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -27,7 +31,12 @@ from scipy.spatial.distance import cdist
 from wrappers.detections import Detections
 
 DEFAULT_ROLE_COST = 1e8
-"""Zero-one role cost in squared pixels: more than any squared distance in a 7,000 px image."""
+"""The default birth cost, in squared pixels: more than any squared distance in a 7,000 px
+image."""
+
+DEFAULT_MAX_DISTANCE = 16.0
+"""Default distance gate, in pixels per frame since a track was last seen: over twice the
+fastest step of any vmpe entity in an 84 px image (see docs/benchmarks.md)."""
 
 MOTION_MODELS = ("none", "constant_velocity")
 
@@ -47,9 +56,6 @@ class TrackState:
             track is matched twice in a row); used only by ``motion="constant_velocity"``.
         frame: frames seen since the tracks were created (0 on the first).
         role_names: the role vocabulary of the detections.
-
-    ``all_born`` is kept once known (the tracker sets it when it knows it for free); it is not a
-    constructor argument, so ``dataclasses.replace`` never carries a stale one over.
     """
 
     xy: np.ndarray
@@ -61,7 +67,6 @@ class TrackState:
     velocity: np.ndarray
     frame: int
     role_names: tuple[str, ...]
-    _known_all_born: bool | None = field(default=None, init=False, repr=False)
 
     def __len__(self) -> int:
         return int(self.role.shape[0])
@@ -69,26 +74,25 @@ class TrackState:
     @property
     def all_born(self) -> bool:
         """Whether every track is born."""
-        if self._known_all_born is None:
-            object.__setattr__(self, "_known_all_born", bool(self.born.all()))
-        return self._known_all_born
+        return bool(self.born.all())
 
 
 def role_cost_matrix(role_distance: float | np.ndarray, n_roles: int) -> np.ndarray:
-    """The ``(R, R)`` role distance: ``c * (1 - I)`` for a scalar ``c``, else the matrix given."""
+    """The ``(R, R)`` role distance: ``c`` off the diagonal and 0 on it for a scalar ``c``
+    (``inf``: roles never change), else the matrix given (``inf`` entries are gated out)."""
     if np.ndim(role_distance) == 0:
         cost = float(role_distance)
-        if not np.isfinite(cost) or cost < 0:
-            raise ValueError(f"Tracker: role_distance must be finite and >= 0, got {cost!r}")
-        return cost * (1.0 - np.eye(n_roles))
+        if np.isnan(cost) or cost < 0:
+            raise ValueError(f"Tracker: role_distance must be >= 0 (inf allowed), got {cost!r}")
+        return np.where(np.eye(n_roles, dtype=bool), 0.0, cost)
     matrix = np.asarray(role_distance, dtype=np.float64)
     if matrix.shape != (n_roles, n_roles):
         raise ValueError(
             f"Tracker: role_distance matrix must have shape ({n_roles}, {n_roles}) for "
             f"{n_roles} roles, got {matrix.shape}"
         )
-    if not np.all(np.isfinite(matrix)) or np.any(matrix < 0):
-        raise ValueError("Tracker: role_distance matrix entries must be finite and >= 0")
+    if np.any(np.isnan(matrix)) or np.any(matrix < 0):
+        raise ValueError("Tracker: role_distance matrix entries must be >= 0 (inf allowed)")
     return matrix
 
 
@@ -123,18 +127,23 @@ def update_tracks(
     role_cost: np.ndarray,
     birth_cost: float | None = None,
     motion: str = "none",
+    max_distance: float | None = None,
 ) -> TrackState:
     """One tracking step, a pure function of the previous tracks and the new detections.
 
     Args:
         state: tracks after the previous frame.
         detections: this frame's detections (same ``role_names`` as the tracks).
-        role_cost: ``(R, R)`` role distance, e.g. from :func:`role_cost_matrix`.
-        birth_cost: cost of matching an unborn track; default the largest role cost.
+        role_cost: ``(R, R)`` role distance, e.g. from :func:`role_cost_matrix`; a pair at an
+            infinite role distance is outside the gate.
+        birth_cost: cost of matching an unborn track; default the larger of
+            ``DEFAULT_ROLE_COST`` and the largest finite role distance.
         motion: ``"none"`` (the paper: distances to the last positions) or
             ``"constant_velocity"`` (distances to the last positions moved on by the last
             velocity for each frame since the last match); the stored positions are always the
             last matched ones.
+        max_distance: the distance gate in pixels per frame since a track was last seen (a
+            track missed ``n`` frames reaches ``(n + 1) * max_distance``); ``None``: no gate.
     """
     _check_detections(detections)
     if detections.role_names is not state.role_names and detections.role_names != state.role_names:
@@ -143,79 +152,69 @@ def update_tracks(
             f"{state.role_names!r}; a detector must keep one role vocabulary"
         )
     t, m = len(state), len(detections)
-    # Rows are tracks, columns detections; zero padding to a square is the surrogate matches.
-    every_hit = False
+    match = np.full(t, -1, dtype=np.int64)
     if t and m:
         origin = state.xy
         if motion == "constant_velocity":
             origin = origin + state.velocity * (state.missed + 1)[:, None]
-        block = cdist(origin, detections.xy, "sqeuclidean")
-        # (Two takes: a fraction of the cost of the equivalent fancy index.)
+        block = cdist(origin, detections.xy, "sqeuclidean")  # rows tracks, columns detections
+        if max_distance is not None:
+            reach = max_distance * (state.missed + 1)
+            block[block > (reach * reach)[:, None]] = np.inf
         block += role_cost.take(state.role, axis=0).take(detections.roles, axis=1)
-        if not state.all_born:
-            unborn = np.flatnonzero(~state.born)
-            base = role_cost.max() if birth_cost is None else birth_cost
+        unborn = np.flatnonzero(~state.born)
+        if unborn.size:
+            base = birth_cost
+            if base is None:
+                finite = role_cost[np.isfinite(role_cost)]
+                base = max(DEFAULT_ROLE_COST, float(finite.max(initial=0.0)))
             # A tiny rising cost, so that the earliest unborn track is born first.
             block[unborn] = (base + 1e-3 * np.arange(unborn.size))[:, None]
-        match = _nearest_if_distinct(block) if t <= m else None
-        every_hit = match is not None  # each track took a real detection
-        if match is None:
-            cost = block
-            if t != m:
-                cost = np.zeros((max(t, m), max(t, m)))
-                cost[:t, :m] = block
-            # Rows come back as 0..size-1 in order: the first t columns are the tracks' matches.
-            match = linear_sum_assignment(cost)[1][:t]
-            every_hit = t <= m or bool((match < m).all())
-    else:
-        match = np.full(t, m, dtype=np.int64)  # nothing to match: every track to a surrogate
+        match = _assign(block)
+    hit = match >= 0
+    det = match[hit]
+    xy = state.xy.copy()
+    xy[hit] = detections.xy[det]
+    role = state.role.copy()
+    role[hit] = detections.roles[det]
+    velocity = state.velocity
     if motion == "constant_velocity":
-        velocity = state.velocity.copy()
-    else:
-        velocity = state.velocity  # unused: shared, never written
-    if every_hit:
-        xy, role = detections.xy.take(match, axis=0), detections.roles.take(match)
-        hit = match < m  # all true
-        missed, detection, born = np.zeros(t, np.int64), match, hit
-        if motion == "constant_velocity":
-            again = state.seen
-            velocity[again] = xy[again] - state.xy[again]
-            velocity[~again] = 0.0
-        all_born: bool | None = True
-    else:
-        hit = match < m
-        det = match[hit]
-        xy = state.xy.copy()
-        xy[hit] = detections.xy[det]
-        role = state.role.copy()
-        role[hit] = detections.roles[det]
-        missed = np.where(hit, 0, state.missed + 1)
-        detection = np.where(hit, match, -1)
-        born = state.born | hit
-        if motion == "constant_velocity":
-            again = hit & state.seen
-            velocity[again] = xy[again] - state.xy[again]
-            velocity[hit & ~state.seen] = 0.0
-        all_born = True if state._known_all_born else None
-    out = TrackState(
-        xy, role, hit, born, missed, detection, velocity, state.frame + 1, state.role_names
+        velocity = velocity.copy()
+        again = hit & state.seen
+        velocity[again] = xy[again] - state.xy[again]
+        velocity[hit & ~state.seen] = 0.0
+    return TrackState(
+        xy,
+        role,
+        hit,
+        state.born | hit,
+        np.where(hit, 0, state.missed + 1),
+        match,
+        velocity,
+        state.frame + 1,
+        state.role_names,
     )
-    if all_born is not None:
-        object.__setattr__(out, "_known_all_born", all_born)
-    return out
 
 
-def _nearest_if_distinct(block: np.ndarray) -> np.ndarray | None:
-    """Each track's cheapest detection, if no two tracks share one; else ``None``.
-
-    With at least as many detections as tracks, no assignment costs less than the sum of the
-    rows' minima, so one that reaches it is optimal: the common frame needs no solver.
-    """
+def _assign(block: np.ndarray) -> np.ndarray:
+    """The detection of each track (row), or -1 for a surrogate: as many tracks as possible
+    take a detection inside the gate (a finite entry), at the least total cost."""
+    t, m = block.shape
     nearest = block.argmin(axis=1)
-    chosen = nearest.tolist()
-    if len(set(chosen)) == len(chosen):  # (a set of a few ints beats any numpy check here)
+    # Each track's cheapest detection, if all are distinct and inside the gate, is optimal: no
+    # assignment costs less than the sum of the rows' minima. (A set of a few ints beats any
+    # numpy check here.)
+    if len(set(nearest.tolist())) == t and np.isfinite(block[np.arange(t), nearest]).all():
         return nearest
-    return None
+    finite = block[np.isfinite(block)]
+    if not finite.size:
+        return np.full(t, -1, dtype=np.int64)
+    # A surrogate costs more than any whole assignment inside the gate, so that the solver
+    # matches as many tracks as it can (the paper's balanced problem), then minimises the cost.
+    surrogate = 1.0 + t * float(finite.max())
+    cost = np.hstack((block, np.full((t, t), surrogate)))
+    columns = linear_sum_assignment(cost)[1]  # rows come back as 0..t-1 in order
+    return np.where(columns < m, columns, -1)
 
 
 def _check_detections(detections: object) -> None:
@@ -229,9 +228,12 @@ class Tracker:
     """Stateful wrapper of :func:`init_tracks` and :func:`update_tracks` for one stream.
 
     Args:
-        role_distance: a scalar ``c`` (zero-one role loss scaled by ``c``, in squared pixels;
-            the default makes any role change cost more than any in-image move) or an
-            ``(R, R)`` matrix of role distances.
+        role_distance: a scalar ``c`` (zero-one role loss scaled by ``c``, in squared pixels)
+            or an ``(R, R)`` matrix of role distances. An infinite distance is outside the
+            gate: the default ``inf`` never lets a track change its role.
+        max_distance: the distance gate in pixels per frame since a track was last seen
+            (``None``: no distance gate). The default suits vmpe's 84 px images; scale it with
+            the image and with how fast objects move in pixels.
         n_tracks: a fixed number of tracks; default one per detection of the first frame.
         birth_cost: cost of matching an unborn track (only with ``n_tracks``).
         motion: ``"none"`` (the paper) or ``"constant_velocity"``; see :func:`update_tracks`.
@@ -239,8 +241,9 @@ class Tracker:
 
     def __init__(
         self,
-        role_distance: float | np.ndarray = DEFAULT_ROLE_COST,
+        role_distance: float | np.ndarray = np.inf,
         *,
+        max_distance: float | None = DEFAULT_MAX_DISTANCE,
         n_tracks: int | None = None,
         birth_cost: float | None = None,
         motion: str = "none",
@@ -251,12 +254,21 @@ class Tracker:
             or n_tracks < 0
         ):
             raise ValueError(f"Tracker: n_tracks must be None or an int >= 0, got {n_tracks!r}")
+        if max_distance is not None and (
+            isinstance(max_distance, bool)
+            or not isinstance(max_distance, (int, float, np.integer, np.floating))
+            or not 0 < max_distance < np.inf
+        ):
+            raise ValueError(
+                f"Tracker: max_distance must be None or a finite number > 0, got {max_distance!r}"
+            )
         if np.ndim(role_distance) == 0:
             role_cost_matrix(role_distance, 1)  # validates the scalar now
         if motion not in MOTION_MODELS:
             raise ValueError(f"Tracker: motion must be one of {MOTION_MODELS}, got {motion!r}")
         self.motion = motion
         self.role_distance = role_distance
+        self.max_distance = None if max_distance is None else float(max_distance)
         self.n_tracks = n_tracks
         self.birth_cost = birth_cost
         self._role_cost: np.ndarray | None = None
@@ -280,6 +292,11 @@ class Tracker:
         else:
             assert self._role_cost is not None
             self._state = update_tracks(
-                self._state, detections, self._role_cost, self.birth_cost, self.motion
+                self._state,
+                detections,
+                self._role_cost,
+                self.birth_cost,
+                self.motion,
+                self.max_distance,
             )
         return self._state

@@ -13,7 +13,7 @@ from stable_baselines3.common.vec_env import VecEnv
 from baselines.config import PPOConfig
 from baselines.envs import PixelObservation, make_pettingzoo_vec_env
 from baselines.policies import make_model
-from wrappers import ColorDetector, SemanticTrackletWrapper, ego_by_order
+from wrappers import ColorDetector, SemanticTrackletWrapper, Tracker, ego_by_order
 
 # mpe2 draws every agent in one colour and every landmark in another.
 MPE2_PALETTE = {"agent": (70, 70, 170), "landmark": (50, 50, 50)}
@@ -28,7 +28,10 @@ def make_tracklets() -> SemanticTrackletWrapper:
     env = simple_spread_v4.parallel_env(N=3, max_cycles=10, render_mode="rgb_array")
     detector = ColorDetector(MPE2_PALETTE, min_area=20)
     ego = ego_by_order("agent", env.possible_agents)
-    return SemanticTrackletWrapper(env, detector, ego=ego, image_source="render", k=5)
+    tracker = Tracker(max_distance=None)  # mpe2's camera zooms: no distance gate
+    return SemanticTrackletWrapper(
+        env, detector, ego=ego, image_source="render", k=5, tracker=tracker
+    )
 
 
 def train_tiny(arch: str, make_env: Callable[[], ParallelEnv]) -> tuple[VecEnv, PPO]:

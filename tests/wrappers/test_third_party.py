@@ -16,6 +16,7 @@ from wrappers import (
     MotCounter,
     SegmentationWrapper,
     SemanticTrackletWrapper,
+    Tracker,
     ego_by_order,
 )
 
@@ -39,6 +40,7 @@ def make_wrapped() -> SemanticTrackletWrapper:
         ego=ego_by_order("agent", env.possible_agents),
         image_source="render",
         k=5,
+        tracker=Tracker(max_distance=None),  # the zooming camera moves entities up to ~150 px
     )
 
 

@@ -109,8 +109,8 @@ def test_a_reappearing_object_is_reassigned_to_its_own_track() -> None:
 
 def test_a_role_mismatch_costs_more_than_any_in_image_distance() -> None:
     # An agent track and a landmark track at opposite corners of a 700 px image: each detection
-    # sits on the other's track, but roles win over distance.
-    tracker = Tracker()
+    # sits on the other's track, but roles win over distance (no gate: the paper's cost alone).
+    tracker = Tracker(DEFAULT_ROLE_COST, max_distance=None)
     tracker.update(dets([[0, 0], [699, 699]], [0, 1]))
     state = tracker.update(dets([[0, 0], [699, 699]], [1, 0]))
     assert state.detection.tolist() == [1, 0]
@@ -118,11 +118,73 @@ def test_a_role_mismatch_costs_more_than_any_in_image_distance() -> None:
     assert DEFAULT_ROLE_COST > 2 * 7000**2
 
 
-def test_a_matched_track_takes_the_detections_role_when_no_same_role_is_left() -> None:
-    tracker = Tracker()
+def test_a_track_takes_another_role_only_at_a_finite_role_distance() -> None:
+    tracker = Tracker(role_distance=DEFAULT_ROLE_COST)
     tracker.update(dets([[10, 10]], [0]))
     state = tracker.update(dets([[11, 10]], [1]))
     assert state.role.tolist() == [1] and state.seen.all()
+    tracker = Tracker()  # the default gate: roles never change; the track is missed instead
+    tracker.update(dets([[10, 10]], [0]))
+    state = tracker.update(dets([[11, 10]], [1]))
+    assert state.role.tolist() == [0] and state.xy.tolist() == [[10, 10]]
+    assert state.detection.tolist() == [-1] and state.missed.tolist() == [1]
+
+
+def test_the_reported_impossible_match_is_a_miss() -> None:
+    # Tracks agent_0, agent_1 and an obstacle; next frame agent_0 is gone and the obstacle's
+    # blob splits in two. Agent_0's track must not become an obstacle.
+    roles = ("agent_0", "agent_1", "obstacle")
+    tracker = Tracker()
+    tracker.update(Detections(np.array([[10.0, 10], [60, 60], [40, 12]]), np.arange(3), roles))
+    split = Detections(np.array([[61.0, 60], [38, 12], [44, 12]]), np.array([1, 2, 2]), roles)
+    state = tracker.update(split)
+    assert state.role.tolist() == [0, 1, 2]
+    assert state.seen.tolist() == [False, True, True]
+    assert state.xy.tolist() == [[10, 10], [61, 60], [38, 12]]  # the nearer half
+    assert state.detection.tolist() == [-1, 0, 1]
+
+
+def test_a_track_never_takes_a_detection_beyond_the_distance_gate() -> None:
+    tracker = Tracker(max_distance=10.0)
+    tracker.update(dets([[10, 10], [50, 50]]))
+    state = tracker.update(dets([[10, 25], [51, 50]]))  # 15 px: beyond one frame's reach
+    assert state.seen.tolist() == [False, True] and state.xy[0].tolist() == [10, 10]
+    state = tracker.update(dets([[10, 28], [52, 50]]))  # 18 px after one miss: within 20
+    assert state.seen.tolist() == [True, True] and state.xy[0].tolist() == [10, 28]
+    no_gate = Tracker(max_distance=None)
+    no_gate.update(dets([[10, 10], [50, 50]]))
+    assert no_gate.update(dets([[10, 80], [51, 50]])).seen.all()
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(1, 9), st.floats(0.0, 0.5), st.floats(0.0, 0.5))
+def test_gated_identities_survive_dropped_and_split_detections(
+    seed: int, n: int, drop: float, split: float
+) -> None:
+    """Objects 100 px apart move up to 1 px a frame; each frame drops some detections and
+    splits others in two (3 px either side). No track changes role, none takes a detection
+    beyond its gate, and every seen track sits on its own object."""
+    rng = np.random.default_rng(seed)
+    roles = rng.integers(0, 2, n)
+    xy = scatter(rng, n, 100.0)
+    tracker = Tracker()
+    tracker.update(dets(xy, roles.tolist()))
+    for _ in range(5):
+        before = tracker.state
+        xy = xy + rng.uniform(-1, 1, xy.shape)
+        kept = rng.random(n) >= drop
+        halves = kept & (rng.random(n) < split)
+        points = [*xy[kept & ~halves], *(xy[halves] - [3, 0]), *(xy[halves] + [3, 0])]
+        labels = [*roles[kept & ~halves], *roles[halves], *roles[halves]]
+        perm = rng.permutation(len(points))
+        new = dets(np.reshape(points, (-1, 2))[perm], np.asarray(labels, np.int64)[perm].tolist())
+        state = tracker.update(new)
+        assert state.role.tolist() == roles.tolist()
+        reach = tracker.max_distance * (before.missed + 1)
+        moved = np.linalg.norm(state.xy - before.xy, axis=1)
+        assert np.all(moved[state.seen] <= reach[state.seen])
+        assert np.all(np.linalg.norm(state.xy - xy, axis=1)[state.seen] <= 3.0 + 1e-9)
+        assert np.all(state.seen == kept)  # a kept object, whole or split, is always found
 
 
 def test_a_custom_role_distance_matrix_is_used() -> None:
@@ -206,8 +268,11 @@ def test_reset_forgets_tracks() -> None:
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"role_distance": -1.0}, "role_distance must be finite and >= 0"),
-        ({"role_distance": float("inf")}, "role_distance must be finite"),
+        ({"role_distance": -1.0}, "role_distance must be >= 0"),
+        ({"role_distance": float("nan")}, "role_distance must be >= 0"),
+        ({"max_distance": 0.0}, "max_distance must be None or a finite number > 0"),
+        ({"max_distance": float("inf")}, "max_distance must be None or a finite number > 0"),
+        ({"max_distance": "far"}, "max_distance must be None or a finite number > 0"),
         ({"n_tracks": -1}, "n_tracks must be None or an int >= 0"),
         ({"motion": "kalman"}, "motion must be one of"),
     ],
