@@ -1,0 +1,188 @@
+"""End-to-end PPO training throughput of every representation, against peers, in one run.
+
+    python benchmarks/training.py [ROOT ...] [--agents 3] [--agent-steps 12000] [--repeats 3]
+
+Each measurement is a fresh process that trains with ``baselines.train.run`` (the real loop:
+rollouts, PPO updates, logging, checkpoints) for a fixed number of agent-steps and reports its
+training agent-steps/s (evaluation time excluded, as in ``results.json``) and its peak resident
+memory. Every ``ROOT`` (a checkout; default this one) is measured in turn, round-robin, so an
+A/B of a speed change shares the machine's phases. In the same run, two peers with the same
+rollout shape (8 copies, 100 steps per rollout, 4 minibatches, 4 epochs):
+
+- SB3 + SuperSuit (``pettingzoo_env_to_vec_env_v1`` + ``concat_vec_envs_v1``), SB3's default
+  ``MlpPolicy``, on mpe2 ``simple_spread_v4`` vectors (N = 3);
+- SB3's default ``CnnPolicy`` (NatureCNN) on vmpe's images (``vmpe.vector_env``, navigation).
+
+Prints medians over ``--repeats`` and the ratios against the first root and the peers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+PAIRS = (
+    ("pixels", "cnn"),
+    ("segmentation", "cnn"),
+    ("tracklets", "mlp"),
+    ("tracklets", "gcn"),
+    ("state", "mlp"),
+)
+NAMES = {
+    ("pixels", "cnn"): "None+CNN",
+    ("segmentation", "cnn"): "Segmentation+CNN",
+    ("tracklets", "mlp"): "Tracklets+MLP",
+    ("tracklets", "gcn"): "Tracklets+GCN",
+    ("state", "mlp"): "State+MLP",
+}
+PEERS = ("sb3-mlp-mpe2", "sb3-cnn-vmpe")
+ARENAS, N_STEPS, MINIBATCHES, EPOCHS = 8, 100, 4, 4
+
+
+def peak_rss_mib() -> float:
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def child_train(repr_: str, arch: str, agents: int, agent_steps: int, out: str) -> dict:
+    """One ``baselines.train.run`` at a fixed budget (works on older checkouts too)."""
+    from baselines.train import TrainArgs, run
+
+    args = TrainArgs(
+        task="navigation",
+        agents=agents,
+        repr=repr_,
+        arch=arch,
+        timesteps=agent_steps,
+        seed=0,
+        out=out,
+        evaluations=1,
+        eval_episodes=1,
+        checkpoints=1,
+        progress=False,
+    )
+    results = run(args)
+    return {"rate": results["agent_steps_per_s"], "rss_mib": peak_rss_mib()}
+
+
+def child_peer(peer: str, agent_steps: int) -> dict:
+    """A peer: SB3 defaults (policy, threads) with the baselines' rollout shape."""
+    from stable_baselines3 import PPO
+
+    if peer == "sb3-mlp-mpe2":
+        from mpe2 import simple_spread_v4
+        from supersuit import concat_vec_envs_v1, pettingzoo_env_to_vec_env_v1
+
+        vec = pettingzoo_env_to_vec_env_v1(simple_spread_v4.parallel_env(N=3))
+        venv = concat_vec_envs_v1(vec, ARENAS, num_cpus=0, base_class="stable_baselines3")
+        policy = "MlpPolicy"
+    else:
+        import vmpe
+
+        venv = vmpe.vector_env("cooperative_navigation_v0", ARENAS, N=3)
+        policy = "CnnPolicy"
+    batch = venv.num_envs * N_STEPS // MINIBATCHES
+    # No seed: SuperSuit's SB3 adapter has no seed() for SB3 to call (speed needs none).
+    model = PPO(policy, venv, n_steps=N_STEPS, batch_size=batch, n_epochs=EPOCHS)
+    start = time.perf_counter()
+    model.learn(total_timesteps=agent_steps)
+    rate = model.num_timesteps / (time.perf_counter() - start)
+    return {"rate": round(rate, 1), "rss_mib": peak_rss_mib()}
+
+
+def measure(root: str | None, job: list[str]) -> dict:
+    """Run ``job`` in a fresh process with ``root`` first on the path (None: this checkout)."""
+    env = dict(os.environ)
+    if root is not None:
+        env["PYTHONPATH"] = os.path.abspath(root)
+    out = subprocess.run(
+        [sys.executable, os.path.abspath(__file__), "--child", *job],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("roots", nargs="*", help="checkouts to compare (default: this one)")
+    parser.add_argument("--agents", type=int, nargs="+", default=[3])
+    parser.add_argument("--agent-steps", type=int, default=12_000)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--reprs", nargs="+", default=[f"{r}+{a}" for r, a in PAIRS])
+    parser.add_argument("--no-peers", action="store_true")
+    parser.add_argument("--child", nargs="+", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.child:
+        kind, *rest = args.child
+        if kind == "peer":
+            result = child_peer(rest[0], int(rest[1]))
+        else:
+            import tempfile
+
+            repr_, arch = kind.split("+")
+            with tempfile.TemporaryDirectory() as tmp:
+                result = child_train(repr_, arch, int(rest[0]), int(rest[1]), f"{tmp}/run")
+        print(json.dumps(result))
+        return
+
+    roots: list[str | None] = list(args.roots) or [None]
+    jobs: list[tuple[str, list[str]]] = []
+    for agents in args.agents:
+        for pair in args.reprs:
+            jobs.append((f"{pair} N={agents}", [pair, str(agents), str(args.agent_steps)]))
+    peers = [] if args.no_peers else [(p, ["peer", p, str(args.agent_steps)]) for p in PEERS]
+    rates: dict[tuple[str, str], list[float]] = {}
+    memory: dict[tuple[str, str], float] = {}
+    for _ in range(args.repeats):
+        for label, job in jobs:
+            for root in roots:
+                r = measure(root, job)
+                rates.setdefault((label, str(root)), []).append(r["rate"])
+                memory[(label, str(root))] = max(memory.get((label, str(root)), 0.0), r["rss_mib"])
+        for label, job in peers:
+            r = measure(None, job)
+            rates.setdefault((label, "peer"), []).append(r["rate"])
+            memory[(label, "peer")] = max(memory.get((label, "peer"), 0.0), r["rss_mib"])
+
+    median = {key: statistics.median(v) for key, v in rates.items()}
+    print(f"# training agent-steps/s, medians of {args.repeats} fresh processes, ")
+    print(f"# {args.agent_steps:,} agent-steps each, navigation, {time.strftime('%Y-%m-%d')}")
+    names = [str(r) if r is not None else "this checkout" for r in roots]
+    print("| run | " + " | ".join(names) + " | peak RSS (MiB) |")
+    print("|---|" + "---:|" * len(roots) + "---:|")
+    for label, _ in jobs:
+        cells = [f"{median[(label, str(r))]:,.0f}" for r in roots]
+        if len(roots) > 1:
+            base = median[(label, str(roots[0]))]
+            cells[1:] = [
+                f"{median[(label, str(r))]:,.0f} ({median[(label, str(r))] / base:.2f}x)"
+                for r in roots[1:]
+            ]
+        rss = max(memory[(label, str(r))] for r in roots)
+        pair = label.split(" ")[0]
+        name = NAMES.get(tuple(pair.split("+")), pair)  # type: ignore[arg-type]
+        print(f"| {name} {label.split(' ')[1]} | " + " | ".join(cells) + f" | {rss:.0f} |")
+    for label, _ in peers:
+        print(f"| peer {label} | {median[(label, 'peer')]:,.0f} | {memory[(label, 'peer')]:.0f} |")
+    if peers and 3 in args.agents:
+        last = str(roots[-1])
+        for ours, peer in (
+            ("tracklets+gcn N=3", "sb3-mlp-mpe2"),
+            ("pixels+cnn N=3", "sb3-cnn-vmpe"),
+        ):
+            if (ours, last) in median:
+                ratio = median[(ours, last)] / median[(peer, "peer")]
+                print(f"ratio {ours} ({names[-1]}) / {peer}: {ratio:.2f}x")
+
+
+if __name__ == "__main__":
+    main()
