@@ -85,7 +85,7 @@ class TrainArgs:
         out: run directory (results, checkpoints, TensorBoard logs).
         drop_rate: probability of dropping each detection (tracklets only).
         unseen: ``keep`` or ``blank``, what a tracklet node shows in a frame where its track
-            was not seen (tracklets only; see ``wrappers.TrackletGraphs``).
+            was not seen (tracklets only; see ``wrappers.graph.TrackletGraphs``).
         evaluations: number of evaluations over the run (the paper: 60, every 1,000 episodes).
         eval_episodes: episodes per evaluation (the paper: 100).
         checkpoints: checkpoints over the run (plus the final one).

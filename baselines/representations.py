@@ -27,7 +27,10 @@ import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
-from wrappers import ColorDetector, EgoResolver, Tracker, TrackletGraphs, TrackletStream
+from wrappers import ColorDetector, Tracker
+from wrappers.ego import EgoResolver
+from wrappers.graph import TrackletGraphs
+from wrappers.stream import TrackletStream
 
 REPRESENTATIONS = ("pixels", "segmentation", "tracklets", "state")
 
@@ -188,7 +191,7 @@ class TrackletVecEnv(_ArenaVecEnv):
         history: frames per node (the paper: 4).
         drop_rate: probability in ``[0, 1)`` of dropping each detection.
         unseen: ``"keep"`` or ``"blank"``: what a node shows in a frame where its track was not
-            seen (see ``wrappers.TrackletGraphs``).
+            seen (see ``wrappers.graph.TrackletGraphs``).
     """
 
     def __init__(
@@ -233,7 +236,7 @@ class TrackletVecEnv(_ArenaVecEnv):
         self.k, self.history, self.drop_rate = int(k), int(history), float(drop_rate)
         self.unseen = unseen
 
-    # Arena b's last frame (for wrappers.draw_tracks): see wrappers.TrackletStream.
+    # Arena b's last frame (for wrappers.draw_tracks): see wrappers.stream.TrackletStream.
     @property
     def tracks(self) -> list[Any]:
         return [s.tracks for s in self.streams]

@@ -19,47 +19,34 @@ TrackState -> TrackletGraphs -> per-agent K-nearest graph``. Typical use::
 For an env without one colour per agent (mpe2, say), give a palette per role and
 ``ego=ego_by_order(role, env.possible_agents)``; for images from ``env.render()`` pass
 ``image_source="render"``.
+
+The names below are the public API. The building blocks the wrappers are made of stay importable
+from their own modules (``wrappers.tracker.init_tracks``, ``wrappers.graph.TrackletGraphs``,
+``wrappers.stream.TrackletStream``, ``wrappers.ego.EgoResolver``, ...).
 """
 
 from wrappers.color_detector import ColorDetector, typical_areas
 from wrappers.detections import Detections
 from wrappers.drawing import draw_tracks, draw_wrapper, record_episode, save_gif, save_png
-from wrappers.ego import EgoByOrder, EgoResolver, ego_by_order
-from wrappers.graph import TrackletGraphs
+from wrappers.ego import ego_by_order
 from wrappers.mot import MotCounter
 from wrappers.segmentation_wrapper import SegmentationWrapper
-from wrappers.stream import TrackletStream
-from wrappers.tracker import (
-    DEFAULT_ROLE_COST,
-    Tracker,
-    TrackState,
-    init_tracks,
-    role_cost_matrix,
-    update_tracks,
-)
+from wrappers.tracker import Tracker, TrackState
 from wrappers.tracklet_wrapper import SemanticTrackletWrapper
 
 __all__ = [
-    "DEFAULT_ROLE_COST",
     "ColorDetector",
     "Detections",
-    "EgoByOrder",
-    "EgoResolver",
     "MotCounter",
     "SegmentationWrapper",
     "SemanticTrackletWrapper",
     "TrackState",
     "Tracker",
-    "TrackletGraphs",
-    "TrackletStream",
     "draw_tracks",
     "draw_wrapper",
     "ego_by_order",
-    "init_tracks",
     "record_episode",
-    "role_cost_matrix",
     "save_gif",
     "save_png",
     "typical_areas",
-    "update_tracks",
 ]

@@ -10,15 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import linear_sum_assignment
 
-from wrappers import (
-    DEFAULT_ROLE_COST,
-    Detections,
-    Tracker,
-    TrackState,
-    init_tracks,
-    role_cost_matrix,
-    update_tracks,
-)
+from wrappers import Detections, Tracker, TrackState
+from wrappers.tracker import DEFAULT_ROLE_COST, init_tracks, role_cost_matrix, update_tracks
 
 ROLES = ("agent", "landmark")
 

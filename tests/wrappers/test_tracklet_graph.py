@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wrappers import Detections, Tracker, TrackletGraphs, init_tracks
+from wrappers import Detections, Tracker
+from wrappers.graph import TrackletGraphs
+from wrappers.tracker import init_tracks
 
 ROLES = ("agent_0", "agent_1", "landmark")
 
