@@ -31,23 +31,12 @@ and grows `R = 1.5 * sqrt(N / 6)` so the density of entities stays constant.
 The fixed camera shows `[-h, h]^2` with `h = 1.1 R + 0.15`. At 84 px, agents are drawn 3.5 px
 and landmarks 2.5 px in radius. Colours: `env.unwrapped.palette` (one per agent, landmarks dark
 grey).
-Drawn radii: the true radius in pixels, at least 2.5 px, and each larger physical size at least 1
-px more than the next smaller one (smaller entities are drawn on top, so they never hide a bigger
-one completely).
 
-**Arguments**
+**Arguments** (the task's own; those of every task follow)
 
 | argument | default | meaning |
 |---|---|---|
 | `N` | 3 | number of agents and of landmarks, `N >= 1` |
-| `max_cycles` | 25 | steps per episode |
-| `continuous_actions` | `False` | `Box(0, 1, (5,))` actions as in MPE |
-| `obs_type` | `"rgb"` | `"rgb"` image, or `"state"`: MPE-style vectors (a reference) |
-| `image_size` | 84 | `int` or `(height, width)`, each >= 32 |
-| `render_mode` | `None` | `"rgb_array"` or `"human"` |
-
-Ground truth for evaluation: `infos[agent]["objects"]` (ids, roles, pixel centres, visibility) and
-`env.unwrapped.render_labels()` (per-pixel class ids).
 
 **Version history**: v0 (vmpe 0.1.0): first release.
 """
@@ -58,8 +47,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from vmpe.parallel_env import VmpeParallelEnv, make_env_functions
+from vmpe.parallel_env import VmpeParallelEnv, make_env_functions, task_card
 from vmpe.scenario import Scenario, build_spec, check_team_size, count_pairs, preset
+
+__doc__ = task_card(__doc__)
 
 AGENT_RADIUS = 0.15
 LANDMARK_RADIUS = 0.05
@@ -114,9 +105,8 @@ class NavigationScenario(Scenario):
 
 
 class raw_env(VmpeParallelEnv):
-    __doc__ = VmpeParallelEnv.__doc__
     scenario_cls = NavigationScenario
     metadata: ClassVar[dict] = {**VmpeParallelEnv.metadata, "name": NavigationScenario.name}
 
 
-env, parallel_env = make_env_functions(raw_env)
+env, parallel_env = make_env_functions(raw_env, __doc__)

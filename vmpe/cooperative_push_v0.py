@@ -30,23 +30,12 @@ Other team sizes: the ball's mass is `2 N / 3` (which gives both presets: heavie
 teams); the agent radius is 0.06 for `N <= 3`, interpolated linearly for `3 < N < 6`, 0.04 for
 `N >= 6`. The arena does not grow. The fixed camera shows `[-1.2, 1.2]^2`. Colours:
 `env.unwrapped.palette` (one per agent, ball dark green, target light grey).
-Drawn radii: the true radius in pixels, at least 2.5 px, and each larger physical size at least 1
-px more than the next smaller one (smaller entities are drawn on top, so they never hide a bigger
-one completely).
 
-**Arguments**
+**Arguments** (the task's own; those of every task follow)
 
 | argument | default | meaning |
 |---|---|---|
 | `N` | 3 | number of agents, `N >= 1` |
-| `max_cycles` | 25 | steps per episode |
-| `continuous_actions` | `False` | `Box(0, 1, (5,))` actions as in MPE |
-| `obs_type` | `"rgb"` | `"rgb"` image, or `"state"`: MPE-style vectors (a reference) |
-| `image_size` | 84 | `int` or `(height, width)`, each >= 32 |
-| `render_mode` | `None` | `"rgb_array"` or `"human"` |
-
-Ground truth for evaluation: `infos[agent]["objects"]` (ids, roles, pixel centres, visibility) and
-`env.unwrapped.render_labels()` (per-pixel class ids).
 
 **Version history**: v0 (vmpe 0.1.0): first release.
 """
@@ -57,8 +46,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from vmpe.parallel_env import VmpeParallelEnv, make_env_functions
+from vmpe.parallel_env import VmpeParallelEnv, make_env_functions, task_card
 from vmpe.scenario import Scenario, build_spec, check_team_size, preset
+
+__doc__ = task_card(__doc__)
 
 BALL_RADIUS = 0.1
 TARGET_RADIUS = 0.05
@@ -107,9 +98,8 @@ class PushScenario(Scenario):
 
 
 class raw_env(VmpeParallelEnv):
-    __doc__ = VmpeParallelEnv.__doc__
     scenario_cls = PushScenario
     metadata: ClassVar[dict] = {**VmpeParallelEnv.metadata, "name": PushScenario.name}
 
 
-env, parallel_env = make_env_functions(raw_env)
+env, parallel_env = make_env_functions(raw_env, __doc__)

@@ -68,6 +68,30 @@ def own_copy(objects: dict[str, Any]) -> dict[str, Any]:
 
 COMMON_ARGS = ("N", "max_cycles", "continuous_actions", "obs_type", "image_size", "render_mode")
 
+SHARED_CARD = """**Common to every vmpe task**
+
+Drawn radii: the true radius in pixels, at least 2.5 px, and each larger physical size at least 1
+px more than the next smaller one (smaller entities are drawn on top, so they never hide a bigger
+one completely).
+
+| argument | default | meaning |
+|---|---|---|
+| `max_cycles` | 25 | steps per episode |
+| `continuous_actions` | `False` | `Box(0, 1, (5,))` actions as in MPE |
+| `obs_type` | `"rgb"` | `"rgb"` image, or `"state"`: MPE-style vectors (a reference) |
+| `image_size` | 84 | `int` or `(height, width)`, each >= 32 |
+| `render_mode` | `None` | `"rgb_array"` or `"human"` |
+
+Ground truth for evaluation: `infos[agent]["objects"]` (ids, roles, pixel centres, visibility) and
+`env.unwrapped.render_labels()` (per-pixel class ids).
+"""
+"""The part of every task's card that all tasks share, written once (see :func:`task_card`)."""
+
+
+def task_card(card: str | None) -> str:
+    """A task module's docstring completed with :data:`SHARED_CARD`: the task's full card."""
+    return f"{(card or '').rstrip()}\n\n{SHARED_CARD}"
+
 
 def make_scenario(
     who: str, scenario_cls: type[Scenario], n: Any, task_kwargs: dict[str, Any]
@@ -83,7 +107,8 @@ def make_scenario(
 
 
 class VmpeParallelEnv(ParallelEnv):
-    """A vmpe task as a PettingZoo ``ParallelEnv``. Each task module subclasses it as ``raw_env``.
+    """A vmpe task as a PettingZoo ``ParallelEnv``. Each task module subclasses it as ``raw_env``,
+    whose docstring is the task's card (see :func:`make_env_functions`).
 
     Args:
         N: team size (number of learning agents), default 3.
@@ -282,17 +307,24 @@ class VmpeAECWrapper(parallel_to_aec_wrapper):
 
 
 def make_env_functions(
-    raw_env: type[VmpeParallelEnv],
+    raw_env: type[VmpeParallelEnv], card: str
 ) -> tuple[Callable[..., AECEnv], Callable[..., ParallelEnv]]:
-    """The ``env`` (AEC) and ``parallel_env`` constructors of a task module."""
+    """The ``env`` (AEC) and ``parallel_env`` constructors of a task module.
+
+    ``card`` (the module's docstring, from :func:`task_card`) becomes the docstring of
+    ``raw_env`` and of both constructors, so ``help()`` on any of them shows the task's card.
+    """
 
     def env(**kwargs: Any) -> AECEnv:
-        """The task as a PettingZoo AEC env (the parallel env through ``parallel_to_aec``'s
-        wrapper, with each action checked at its agent's ``step``)."""
         return OrderEnforcingWrapper(VmpeAECWrapper(raw_env(**kwargs)))
 
     def parallel_env(**kwargs: Any) -> ParallelEnv:
-        """The task as a PettingZoo ``ParallelEnv``."""
         return raw_env(**kwargs)
 
+    raw_env.__doc__ = card
+    env.__doc__ = (
+        "The task as a PettingZoo AEC env (the parallel env through ``parallel_to_aec``'s "
+        f"wrapper, with each action checked at its agent's ``step``).\n\n{card}"
+    )
+    parallel_env.__doc__ = f"The task as a PettingZoo ``ParallelEnv``.\n\n{card}"
     return env, parallel_env

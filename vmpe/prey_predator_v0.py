@@ -36,24 +36,13 @@ is about to hit, back towards the arena when beyond `0.8 R` from the centre, plu
 occur; `N > 6` grows `R = 1.5 * sqrt(N / 6)`. The fixed camera shows `[-h, h]^2` with
 `h = 1.1 R + 0.2`. Colours: `env.unwrapped.palette` (one per predator, prey dark red, obstacles
 black).
-Drawn radii: the true radius in pixels, at least 2.5 px, and each larger physical size at least 1
-px more than the next smaller one (smaller entities are drawn on top, so they never hide a bigger
-one completely).
 
-**Arguments**
+**Arguments** (the task's own; those of every task follow)
 
 | argument | default | meaning |
 |---|---|---|
 | `N` | 3 | number of predators, a positive multiple of 3 |
 | `prey_policy` | `"escape"` | `"escape"` (scripted) or `"random"` |
-| `max_cycles` | 25 | steps per episode |
-| `continuous_actions` | `False` | `Box(0, 1, (5,))` actions as in MPE |
-| `obs_type` | `"rgb"` | `"rgb"` image, or `"state"`: MPE-style vectors (a reference) |
-| `image_size` | 84 | `int` or `(height, width)`, each >= 32 |
-| `render_mode` | `None` | `"rgb_array"` or `"human"` |
-
-Ground truth for evaluation: `infos[agent]["objects"]` (ids, roles, pixel centres, visibility) and
-`env.unwrapped.render_labels()` (per-pixel class ids).
 
 **Version history**: v0 (vmpe 0.1.0): first release.
 """
@@ -65,9 +54,11 @@ from typing import ClassVar
 
 import numpy as np
 
-from vmpe.parallel_env import VmpeParallelEnv, make_env_functions
+from vmpe.parallel_env import VmpeParallelEnv, make_env_functions, task_card
 from vmpe.physics import discrete_to_force
 from vmpe.scenario import Scenario, build_spec, check_team_size, count_pairs, preset
+
+__doc__ = task_card(__doc__)
 
 PREDATOR = {"radius": 0.075, "accel": 3.0, "max_speed": 1.0}
 PREY = {"radius": 0.05, "accel": 4.0, "max_speed": 1.3}
@@ -161,9 +152,8 @@ def _norm(v: np.ndarray) -> np.ndarray:
 
 
 class raw_env(VmpeParallelEnv):
-    __doc__ = VmpeParallelEnv.__doc__
     scenario_cls = PreyPredatorScenario
     metadata: ClassVar[dict] = {**VmpeParallelEnv.metadata, "name": PreyPredatorScenario.name}
 
 
-env, parallel_env = make_env_functions(raw_env)
+env, parallel_env = make_env_functions(raw_env, __doc__)
