@@ -40,15 +40,9 @@ class PPOConfig:
     ``num_arenas`` arenas of N agents give ``num_arenas * N`` slots; a rollout is ``n_steps``
     steps of every slot (``n_steps`` a multiple of the 25-step episode).
 
-    How the values were chosen: on the ground-truth state vectors only (``obs_type="state"``, a
-    representation that is not in the comparison), navigation and prey-predator N = 3 at the cpu
-    tier's 300k agent-steps, with a scratch script (SB3's ``MlpPolicy`` with 64-64 heads).
-    There SB3's ``learning_rate=3e-4, gamma=0.99`` stayed at the random level on navigation
-    (-490 on one seed; random is about -430), and ``learning_rate=1e-3, gamma=0.95`` reached
-    about -375 on three seeds. With this package's State+MLP the gap is smaller: navigation
-    -358.2 (SB3's values) vs -329.7, prey-predator +14.7 vs +10.9 (3 seeds each; see
-    docs/results/cpu_tier). The four representations use these values unchanged; nothing was
-    tried on any of them.
+    The values were chosen on the ground-truth state vectors only (a reference outside the
+    comparison), never on the four representations, so none of them is favoured; how they were
+    chosen: docs/results/cpu_tier/README.md.
     """
 
     num_arenas: int = 8

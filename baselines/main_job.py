@@ -27,7 +27,8 @@ from baselines.results import write_json
 from baselines.train import EVAL_SEED, make_env, run
 
 AGENT_STEPS_PER_S = 2500
-"""Planning rate of Tracklets+GCN training on one core (measured ~2,900/s; evaluation aside)."""
+"""Planning rate of Tracklets+GCN training on one core, evaluation aside: a little below the
+measured rate (docs/results/cpu_tier/README.md), so the budget fits the minutes."""
 
 
 @dataclass

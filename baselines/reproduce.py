@@ -12,14 +12,8 @@ time), ``curves.png`` (evaluation reward vs agent-steps, mean over seeds with th
 and ``summary.json`` into ``--out``; every run has its own directory under ``--out/runs``.
 Finished runs are skipped when the command is repeated, so an interrupted study resumes.
 Every representation gets the same agent-step budget and the same PPO hyperparameters.
-
-Sizing of the cpu tier (2 cores, torch 1 thread per process, two runs at a time): its last full
-run (docs/results/cpu_tier, 2026-12-12) trained at these agent-steps/s per run, two runs sharing
-the machine: None+CNN ~530, Segmentation+CNN ~600, Tracklets+MLP ~5,800, Tracklets+GCN ~2,900,
-State+MLP ~12,700. At T = 300,000 agent-steps per run (4,000 episodes of N=3; the paper: 60,000)
-the 54 runs took 107 min, the 18 CNN runs most of it. The dropout study with blank unseen
-frames (12 more runs, added after that run) took 12.5 min on its own, two at a time: about
-2 h in all.
+The cpu tier takes about 2 h on 2 cores, two runs at a time, most of it in the CNN runs (its
+timings: docs/results/cpu_tier/README.md).
 """
 
 from __future__ import annotations

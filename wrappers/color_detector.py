@@ -366,8 +366,8 @@ def connected_components(binary: np.ndarray, connectivity: int) -> tuple[int, np
     """``cv2.connectedComponents`` of a uint8 image, on one thread for small images.
 
     OpenCV labels in parallel whenever it has more than one thread; on an image of a few
-    thousand pixels, waking its thread pool costs several times the labelling itself (in the
-    wrapped navigation env, about 47 us per frame against 14 us on one thread). The thread count
+    thousand pixels, waking its thread pool costs several times the labelling itself (figures:
+    docs/benchmarks.md, "Earlier speed work"). The thread count
     is lowered for this call only and restored after it (a concurrent ``cv2.setNumThreads`` in
     another thread during the call can be undone; results never depend on it).
     """
