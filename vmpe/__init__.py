@@ -8,8 +8,8 @@ centralised view) and a batched vector env for training.
 from typing import Any
 
 from vmpe import cooperative_navigation_v0, cooperative_push_v0, prey_predator_v0
-from vmpe.gym_env import TASKS, CentralisedEnv
-from vmpe.registration import ENV_IDS, register_all
+from vmpe.gym_env import CentralisedEnv
+from vmpe.registration import ENV_IDS, TASKS, register_all
 
 __version__ = "0.1.0"
 

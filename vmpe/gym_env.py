@@ -16,8 +16,7 @@ from gymnasium import spaces
 
 from vmpe.actions import NUM_ACTIONS, check_continuous, check_discrete
 from vmpe.parallel_env import RENDER_MODES, VmpeParallelEnv
-
-TASKS = ("cooperative_navigation_v0", "prey_predator_v0", "cooperative_push_v0")
+from vmpe.registration import TASKS
 
 
 def task_module(task: Any) -> Any:

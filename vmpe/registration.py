@@ -1,15 +1,28 @@
-"""Registry entries in PettingZoo and Gymnasium, made on ``import vmpe``."""
+"""The table of vmpe's tasks, and their registry entries in PettingZoo and Gymnasium (made on
+``import vmpe``)."""
 
 from __future__ import annotations
 
 import gymnasium
 import pettingzoo
 
-ENV_IDS = {
-    "vmpe/CooperativeNavigation-v0": "cooperative_navigation_v0",
-    "vmpe/PreyPredator-v0": "prey_predator_v0",
-    "vmpe/CooperativePush-v0": "cooperative_push_v0",
-}
+TASK_TABLE: tuple[tuple[str, str, str], ...] = (
+    # (task module, registry id, short name)
+    ("cooperative_navigation_v0", "vmpe/CooperativeNavigation-v0", "navigation"),
+    ("prey_predator_v0", "vmpe/PreyPredator-v0", "prey_predator"),
+    ("cooperative_push_v0", "vmpe/CooperativePush-v0", "push"),
+)
+"""Every task once: its module in ``vmpe``, its id in both registries, and its short name (the
+``--task`` of ``baselines``). Every other list of tasks is derived from it."""
+
+TASKS: tuple[str, ...] = tuple(module for module, _, _ in TASK_TABLE)
+"""The task modules' names."""
+
+ENV_IDS: dict[str, str] = {env_id: module for module, env_id, _ in TASK_TABLE}
+"""Registry id -> task module."""
+
+SHORT_NAMES: dict[str, str] = {short: module for module, _, short in TASK_TABLE}
+"""Short name -> task module."""
 
 
 def register_all() -> None:
