@@ -16,6 +16,24 @@ from wrappers.graph import TrackletGraphs
 from wrappers.tracker import Tracker, TrackState
 
 
+def check_drop_rate(who: str, drop_rate: object, name: str = "drop_rate") -> float:
+    """``drop_rate`` as a float, or a ``TypeError``/``ValueError`` unless it is a number in
+    ``[0, 1)``: the one check of a detection drop rate, which every owner of a
+    :class:`TrackletStream` calls.
+
+    The message starts ``"{who}: {name}"``, or ``name`` alone when ``who`` is empty (a command
+    line, where ``name`` is the flag).
+    """
+    prefix = f"{who}: {name}" if who else name
+    if isinstance(drop_rate, bool) or not isinstance(
+        drop_rate, (int, float, np.integer, np.floating)
+    ):
+        raise TypeError(f"{prefix} must be a float in [0, 1), got {drop_rate!r}")
+    if not 0.0 <= float(drop_rate) < 1.0:
+        raise ValueError(f"{prefix} must be a float in [0, 1), got {drop_rate!r}")
+    return float(drop_rate)
+
+
 class TrackletStream:
     """Semantic tracklets of one image stream.
 
@@ -27,7 +45,8 @@ class TrackletStream:
         ego: which track is each agent.
         tracker: reset on every episode's first frame.
         drop_rate: probability in ``[0, 1)`` of dropping each detection (never on a first frame,
-            so that tracks start complete), drawn from ``rng`` (see :meth:`seed`).
+            so that tracks start complete), drawn from ``rng`` (see :meth:`seed`); the owner
+            checks it with :func:`check_drop_rate`.
 
     After each :meth:`observe`: ``last_image``, ``last_detections``, ``tracks`` (the
     ``TrackState``), ``trail`` (the last ``history`` track positions, most recent first),

@@ -16,7 +16,7 @@ from wrappers.ego import EgoFn, EgoResolver
 from wrappers.graph import UNSEEN_MODES, TrackletGraphs
 from wrappers.image_source import ImageSource, check_image_source, grab_image
 from wrappers.palette import env_palette
-from wrappers.stream import TrackletStream
+from wrappers.stream import TrackletStream, check_drop_rate
 from wrappers.tracker import Tracker, TrackState
 
 OBS_FORMATS = ("dict", "box")
@@ -104,10 +104,7 @@ class SemanticTrackletWrapper(ObservationWrapperBase):
         for name, value, low in (("k", k, 1), ("history", history, 1)):
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
                 raise ValueError(f"{who}: {name} must be an int >= {low}, got {value!r}")
-        if isinstance(drop_rate, bool) or not isinstance(drop_rate, (int, float, np.floating)):
-            raise TypeError(f"{who}: drop_rate must be a float in [0, 1), got {drop_rate!r}")
-        if not 0.0 <= float(drop_rate) < 1.0:
-            raise ValueError(f"{who}: drop_rate must be a float in [0, 1), got {drop_rate!r}")
+        drop_rate = check_drop_rate(who, drop_rate)
         if unseen not in UNSEEN_MODES:
             raise ValueError(f"{who}: unseen must be one of {UNSEEN_MODES}, got {unseen!r}")
         if obs_format not in OBS_FORMATS:
