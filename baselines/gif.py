@@ -7,14 +7,14 @@ from pathlib import Path
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
-from baselines.envs import EPISODE_STEPS
+from baselines.config import EPISODE_STEPS
 from baselines.evaluation import ActFn
 from baselines.representations import TrackletVecEnv
 from wrappers import draw_tracks, save_gif
 
 
 def _frame(venv: VecEnv, agent: int, scale: int) -> np.ndarray:
-    image = venv.venv.core.render()[0]
+    image = venv.get_images()[0]  # arena 0's image
     if isinstance(venv, TrackletVecEnv) and venv.tracks[0] is not None:
         neighbours = [int(j) for j in venv.neighbours[0, agent] if j >= 0]
         return draw_tracks(
@@ -36,7 +36,7 @@ def record_gif(
     For tracklet envs each frame shows the tracks, their trails and agent ``agent``'s graph
     (``wrappers.draw_tracks``); other representations show the plain frames, upscaled.
     """
-    if not hasattr(venv, "venv") or not hasattr(venv.venv, "core"):
+    if not hasattr(venv, "num_arenas"):
         raise TypeError("record_gif: venv must be a baselines representation over vmpe.vector_env")
     venv.seed(seed)
     obs = venv.reset()

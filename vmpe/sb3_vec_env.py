@@ -90,6 +90,11 @@ class VmpeVecEnv(VecEnv):
         """The task's palette (as ``parallel_env().unwrapped.palette``)."""
         return self.core.palette
 
+    @property
+    def background(self) -> tuple[int, int, int]:
+        """The RGB colour of empty arena (as ``parallel_env().unwrapped.background``)."""
+        return self.core.background
+
     # ----------------------------------------------------------------------------- episode
     def reset(self) -> np.ndarray:
         self.core.reset(range(self.num_arenas), self._seeds[:: self.num_agents])

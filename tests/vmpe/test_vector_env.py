@@ -195,3 +195,17 @@ def test_partial_set_attr_is_refused() -> None:
     venv.reset()
     dones = [venv.step(np.zeros(venv.num_envs, dtype=np.int64))[2].all() for _ in range(5)]
     assert dones == [False, False, False, False, True]  # the episodes now end after 5 steps
+
+
+@pytest.mark.parametrize("task", TASKS)
+def test_palette_background_and_images_are_the_single_envs(task: str) -> None:
+    venv = vmpe.vector_env(task, 2, N=3)
+    venv.seed(5)
+    observations = venv.reset()
+    (env,) = single_envs(task, 1, 5, N=3)
+    assert venv.palette == env.palette and venv.background == env.background
+    images = venv.get_images()
+    assert len(images) == venv.num_envs
+    for slot, image in enumerate(images):
+        assert np.array_equal(image, observations[slot])
+    assert np.array_equal(images[0], env.state())
