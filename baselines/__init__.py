@@ -11,39 +11,44 @@ vectors as a reference), ``envs`` (construction, and the
 generic PettingZoo path through SuperSuit), ``config`` (arguments and the shared PPO
 hyperparameters), ``policies``, ``evaluation`` (protocol and reward convention),
 ``checkpoints``, ``results``, ``report``, ``paper`` (the paper's numbers), ``gif``.
+
+The names below load their module on first use, so that ``import baselines.config`` (plain data)
+does not pull in torch, stable-baselines3 or SuperSuit.
 """
 
-from baselines.config import BASELINES, REFERENCES, PPOConfig, TrainArgs
-from baselines.envs import PixelObservation, make_pettingzoo_vec_env, make_vmpe_vec_env
-from baselines.extractors import (
-    GCNExtractor,
-    GCNLayer,
-    SmallCNN,
-    TrackletMLPExtractor,
-    VectorMLPExtractor,
-)
-from baselines.representations import (
-    PixelsVecEnv,
-    SegmentationVecEnv,
-    StateVecEnv,
-    TrackletVecEnv,
-)
+from __future__ import annotations
 
-__all__ = [
-    "BASELINES",
-    "REFERENCES",
-    "GCNExtractor",
-    "GCNLayer",
-    "PPOConfig",
-    "PixelObservation",
-    "PixelsVecEnv",
-    "SegmentationVecEnv",
-    "SmallCNN",
-    "StateVecEnv",
-    "TrackletMLPExtractor",
-    "TrackletVecEnv",
-    "TrainArgs",
-    "VectorMLPExtractor",
-    "make_pettingzoo_vec_env",
-    "make_vmpe_vec_env",
-]
+import importlib
+from typing import Any
+
+_HOMES = {
+    "BASELINES": "config",
+    "REFERENCES": "config",
+    "PPOConfig": "config",
+    "TrainArgs": "config",
+    "PixelObservation": "envs",
+    "make_pettingzoo_vec_env": "envs",
+    "make_vmpe_vec_env": "envs",
+    "GCNExtractor": "extractors",
+    "GCNLayer": "extractors",
+    "SmallCNN": "extractors",
+    "TrackletMLPExtractor": "extractors",
+    "VectorMLPExtractor": "extractors",
+    "PixelsVecEnv": "representations",
+    "SegmentationVecEnv": "representations",
+    "StateVecEnv": "representations",
+    "TrackletVecEnv": "representations",
+}
+"""Each public name and the ``baselines`` module it lives in."""
+
+__all__ = sorted(_HOMES)
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _HOMES:
+        raise AttributeError(f"module 'baselines' has no attribute {name!r}")
+    return getattr(importlib.import_module(f"baselines.{_HOMES[name]}"), name)
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_HOMES})

@@ -1,6 +1,7 @@
 """Run arguments, the shared PPO hyperparameters and the valid representation/architecture pairs.
 
-One :class:`PPOConfig` serves every representation: the comparison is never tuned unevenly.
+Plain data (importing it loads no torch, SB3 or SuperSuit). One :class:`PPOConfig` serves every
+representation: the comparison is never tuned unevenly.
 """
 
 from __future__ import annotations
@@ -9,8 +10,15 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
-from baselines.envs import EPISODE_STEPS, TASKS
+from vmpe.registration import SHORT_NAMES
 from wrappers.graph import UNSEEN_MODES
+from wrappers.stream import check_drop_rate
+
+TASKS: dict[str, str] = dict(SHORT_NAMES)
+"""CLI task names and the vmpe task modules they stand for (from vmpe's table of tasks)."""
+
+EPISODE_STEPS = 25
+"""Steps per episode in every vmpe task (``max_cycles``), as in the paper's VMPE."""
 
 BASELINES: dict[tuple[str, str], str] = {
     ("pixels", "cnn"): "None+CNN",
@@ -28,9 +36,11 @@ budget when perception is perfect."""
 PAIRS: dict[tuple[str, str], str] = {**BASELINES, **REFERENCES}
 """Every (representation, architecture) pair that can be trained."""
 
-REPRS = ("pixels", "segmentation", "tracklets", "state")
+REPRS: tuple[str, ...] = tuple(dict.fromkeys(rep for rep, _ in PAIRS))
+"""The representations, in the order of :data:`PAIRS`."""
 
-ARCHS = ("cnn", "mlp", "gcn")
+ARCHS: tuple[str, ...] = tuple(dict.fromkeys(arch for _, arch in PAIRS))
+"""The architectures, in the order of :data:`PAIRS`."""
 
 
 @dataclass(frozen=True)
@@ -126,6 +136,19 @@ class TrainArgs:
         rounds = max(1, round(episodes / arenas / max(1, self.evaluations)))
         return rounds * arenas
 
+    def env_kwargs(self) -> dict[str, Any]:
+        """The arguments of ``baselines.envs.make_vmpe_vec_env`` that this run fixes (all but
+        ``num_arenas`` and ``seed``)."""
+        return {
+            "task": self.task,
+            "representation": self.repr,
+            "N": self.agents,
+            "k": self.ppo.k,
+            "history": self.ppo.history,
+            "drop_rate": self.drop_rate,
+            "unseen": self.unseen,
+        }
+
     def identity(self) -> dict[str, Any]:
         """What defines the experiment (a resumed run must match it; the budget may grow)."""
         d = to_dict(self)
@@ -154,8 +177,7 @@ def check_args(args: TrainArgs) -> None:
             f"--drop-rate {args.drop_rate} drops detections, which only --repr tracklets has; "
             f"remove --drop-rate or use --repr tracklets"
         )
-    if not 0.0 <= args.drop_rate < 1.0:
-        raise ValueError(f"--drop-rate must be in [0, 1), got {args.drop_rate}")
+    check_drop_rate("", args.drop_rate, "--drop-rate")
     if args.unseen not in UNSEEN_MODES:
         raise ValueError(f"--unseen must be one of {UNSEEN_MODES}, got {args.unseen!r}")
     if args.unseen != "keep" and args.repr != "tracklets":

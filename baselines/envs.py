@@ -23,25 +23,10 @@ from supersuit import concat_vec_envs_v1, pettingzoo_env_to_vec_env_v1
 from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
 
 import vmpe
-from baselines.representations import (
-    REPRESENTATIONS,
-    PixelsVecEnv,
-    SegmentationVecEnv,
-    StateVecEnv,
-    TrackletVecEnv,
-)
+from baselines.config import EPISODE_STEPS, REPRS, TASKS
+from baselines.representations import PixelsVecEnv, SegmentationVecEnv, StateVecEnv, TrackletVecEnv
 from wrappers.base import ObservationWrapperBase
 from wrappers.image_source import ImageSource, check_image_source, grab_image
-
-TASKS: dict[str, str] = {
-    "navigation": "cooperative_navigation_v0",
-    "prey_predator": "prey_predator_v0",
-    "push": "cooperative_push_v0",
-}
-"""CLI task names and the vmpe task modules they stand for."""
-
-EPISODE_STEPS = 25
-"""Steps per episode in every vmpe task (``max_cycles``), as in the paper's VMPE."""
 
 
 def task_module_name(task: str) -> str:
@@ -78,8 +63,8 @@ def make_vmpe_vec_env(
         k, history, drop_rate, unseen: tracklet options (``tracklets`` only).
         image_size: side of the rendered square image.
     """
-    if representation not in REPRESENTATIONS:
-        raise ValueError(f"unknown representation {representation!r}; allowed: {REPRESENTATIONS}")
+    if representation not in REPRS:
+        raise ValueError(f"unknown representation {representation!r}; allowed: {REPRS}")
     if representation != "tracklets" and drop_rate:
         raise ValueError(
             f"drop_rate={drop_rate} drops detections, which only the tracklets representation "

@@ -23,11 +23,11 @@ from typing import Any
 import torch
 
 from baselines.checkpoints import CheckpointError, check_spaces, load_model, resolve_model_path
-from baselines.config import TrainArgs, check_args, from_dict
-from baselines.envs import TASKS
+from baselines.config import TASKS, TrainArgs, check_args, from_dict
+from baselines.envs import make_vmpe_vec_env
 from baselines.evaluation import model_act, random_act, summarize, team_returns
 from baselines.gif import record_gif
-from baselines.train import EVAL_SEED, make_env
+from baselines.train import EVAL_SEED
 
 
 def run_args(model: Any, path: Path) -> TrainArgs:
@@ -67,7 +67,7 @@ def evaluate(
     changes = {k: v for k, v in (("task", task), ("agents", agents)) if v is not None}
     args = dataclasses.replace(args, **changes)
     check_args(args)
-    venv = make_env(args, episodes, seed=None)
+    venv = make_vmpe_vec_env(num_arenas=episodes, **args.env_kwargs())
     check_spaces(model, venv, path)
     team = team_returns(model_act(model), venv, args.agents, seed)
     out: dict[str, Any] = {
@@ -85,7 +85,7 @@ def evaluate(
         rand = team_returns(act, venv, args.agents, seed)
         out["random"] = summarize(rand, args.agents)
     if gif is not None:
-        one = make_env(args, 1, seed=None)
+        one = make_vmpe_vec_env(num_arenas=1, **args.env_kwargs())
         out["gif"] = str(record_gif(model_act(model), one, gif, seed=seed))
         one.close()
     venv.close()

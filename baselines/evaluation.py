@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
-from baselines.envs import EPISODE_STEPS
+from baselines.config import EPISODE_STEPS
 
 ActFn = Callable[[Any], np.ndarray]
 """A policy: batched slot observations -> one action per slot."""

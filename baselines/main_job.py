@@ -20,11 +20,12 @@ from pathlib import Path
 from typing import Any
 
 from baselines.config import TrainArgs
+from baselines.envs import make_vmpe_vec_env
 from baselines.evaluate import evaluate
 from baselines.evaluation import random_act
 from baselines.gif import record_gif
 from baselines.results import write_json
-from baselines.train import EVAL_SEED, make_env, run
+from baselines.train import EVAL_SEED, run
 
 AGENT_STEPS_PER_S = 2500
 """Planning rate of Tracklets+GCN training on one core, evaluation aside: a little below the
@@ -95,7 +96,7 @@ def main_job(a: MainJobArgs) -> dict[str, Any]:
     )
     results = run(train_args, resume=(out / "train" / "config.json").exists())
     ev = evaluate(out / "train", episodes=a.episodes, gif=out / "trained.gif", random_baseline=True)
-    one = make_env(train_args, 1, seed=None)
+    one = make_vmpe_vec_env(num_arenas=1, **train_args.env_kwargs())
     record_gif(random_act(one.num_envs, 5, EVAL_SEED), one, out / "random.gif", seed=EVAL_SEED)
     one.close()
     curve_png(results, ev["random"]["mean"], out / "curve.png")

@@ -30,13 +30,18 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 from wrappers import ColorDetector, Tracker
 from wrappers.ego import EgoResolver
 from wrappers.graph import TrackletGraphs
-from wrappers.stream import TrackletStream
-
-REPRESENTATIONS = ("pixels", "segmentation", "tracklets", "state")
+from wrappers.stream import TrackletStream, check_drop_rate
 
 
 def _check_vmpe(who: str, venv: VecEnv) -> None:
-    needed = ("num_arenas", "num_agents", "palette", "possible_agents", "render_labels")
+    needed = (
+        "num_arenas",
+        "num_agents",
+        "palette",
+        "background",
+        "possible_agents",
+        "render_labels",
+    )
     missing = [name for name in needed if not hasattr(venv, name)]
     if missing:
         raise TypeError(
@@ -135,7 +140,7 @@ class SegmentationVecEnv(_ArenaVecEnv):
         channels = 2 + len(self.others)
         super().__init__(venv, spaces.Box(0, 255, (channels, height, width), np.uint8))
         self.class_names = tuple(names)
-        self.detector = ColorDetector(venv.palette, background=venv.core.background)
+        self.detector = ColorDetector(venv.palette, background=venv.background)
         if self.detector.roles != self.class_names[1:]:
             raise ValueError(
                 f"SegmentationVecEnv: palette roles {self.detector.roles} do not match the label "
@@ -204,10 +209,9 @@ class TrackletVecEnv(_ArenaVecEnv):
     ) -> None:
         who = type(self).__name__
         _check_vmpe(who, venv)
-        if not 0.0 <= float(drop_rate) < 1.0:
-            raise ValueError(f"{who}: drop_rate must be a float in [0, 1), got {drop_rate!r}")
+        drop_rate = check_drop_rate(who, drop_rate)
         agents = list(venv.possible_agents)
-        self.detector = ColorDetector(venv.palette, background=venv.core.background, single=agents)
+        self.detector = ColorDetector(venv.palette, background=venv.background, single=agents)
         detector, roles = self.detector, self.detector.roles
         ego = EgoResolver(who, None, agents, roles)
         self.streams = [
@@ -279,7 +283,7 @@ class StateVecEnv(VecEnvWrapper):
 
     def __init__(self, venv: VecEnv) -> None:
         space = venv.observation_space
-        if not hasattr(venv, "core") or not (
+        if not hasattr(venv, "num_arenas") or not (
             isinstance(space, spaces.Box) and space.dtype == np.float32 and len(space.shape) == 1
         ):
             raise TypeError(

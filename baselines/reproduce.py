@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from baselines.config import BASELINES, REFERENCES, PPOConfig, TrainArgs, from_dict, to_dict
+from baselines.config import BASELINES, REFERENCES, TASKS, PPOConfig, TrainArgs, from_dict, to_dict
 from baselines.envs import make_vmpe_vec_env
 from baselines.evaluation import paper_reward, random_act, team_returns
 from baselines.report import claims, curves_png, table1, table2, unseen_of
@@ -382,7 +382,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--tasks",
         nargs="+",
-        choices=("navigation", "prey_predator", "push"),
+        choices=tuple(TASKS),
         default=None,
         help="run only these tasks' cells of the tier (default: all of them)",
     )

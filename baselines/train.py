@@ -38,8 +38,18 @@ from baselines.checkpoints import (
     load_state,
     save_checkpoint,
 )
-from baselines.config import REPRS, PPOConfig, TrainArgs, check_args, from_dict, to_dict
-from baselines.envs import EPISODE_STEPS, TASKS, make_vmpe_vec_env
+from baselines.config import (
+    ARCHS,
+    EPISODE_STEPS,
+    REPRS,
+    TASKS,
+    PPOConfig,
+    TrainArgs,
+    check_args,
+    from_dict,
+    to_dict,
+)
+from baselines.envs import make_vmpe_vec_env
 from baselines.evaluation import final_metric, model_act, summarize, team_returns
 from baselines.policies import make_model
 from baselines.results import command_line, read_json, versions, write_csv, write_json
@@ -53,21 +63,6 @@ REWARD_CONVENTION = (
     "team reward summed over the 25 steps and over the N agents (N x the team return, as PIC's "
     "maddpg/eval.py sums reward_n); team_* fields count the team reward once"
 )
-
-
-def make_env(args: TrainArgs, num_arenas: int, seed: int | None) -> VecEnv:
-    """The representation's vector env of ``num_arenas`` arenas of the run's task."""
-    return make_vmpe_vec_env(
-        args.task,
-        num_arenas,
-        representation=args.repr,
-        N=args.agents,
-        seed=seed,
-        k=args.ppo.k,
-        history=args.ppo.history,
-        drop_rate=args.drop_rate,
-        unseen=args.unseen,
-    )
 
 
 class ProtocolCallback(BaseCallback):
@@ -228,15 +223,18 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
     torch.set_num_threads(1)
     run_dir = prepare_run_dir(args, resume)
     folder = latest_checkpoint(run_dir) if resume else None
+    env_kwargs = args.env_kwargs()
 
-    base = VecMonitor(make_env(args, args.ppo.num_arenas, seed=args.seed))
+    base = VecMonitor(
+        make_vmpe_vec_env(num_arenas=args.ppo.num_arenas, seed=args.seed, **env_kwargs)
+    )
     normalizer: VecNormalize | None = None
     if folder is not None and (folder / "vecnormalize.pkl").exists():
         normalizer = load_normalizer(folder, base)
     elif args.ppo.normalize_reward:
         normalizer = VecNormalize(base, norm_obs=False, norm_reward=True, gamma=args.ppo.gamma)
     venv: VecEnv = normalizer if normalizer is not None else base
-    eval_env = make_env(args, args.eval_episodes, seed=None)
+    eval_env = make_vmpe_vec_env(num_arenas=args.eval_episodes, **env_kwargs)
 
     state = None
     if folder is not None:
@@ -288,7 +286,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=d.repr,
         help="observation; state = ground-truth vectors (a reference, not visual)",
     )
-    p.add_argument("--arch", choices=("cnn", "mlp", "gcn"), default=d.arch)
+    p.add_argument("--arch", choices=ARCHS, default=d.arch)
     p.add_argument("--timesteps", type=int, default=d.timesteps, help="budget in agent-steps")
     p.add_argument("--seed", type=int, default=d.seed)
     p.add_argument("--out", default=d.out, help="run directory")

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import vmpe
-from baselines.envs import TASKS, make_vmpe_vec_env
+from baselines.config import TASKS
+from baselines.envs import make_vmpe_vec_env
 from baselines.representations import PixelsVecEnv, SegmentationVecEnv, TrackletVecEnv
 from wrappers import SemanticTrackletWrapper
 

@@ -1,0 +1,50 @@
+"""``baselines.config`` is plain data, and its tables are the ones every other module uses."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import vmpe
+from baselines.config import ARCHS, PAIRS, REPRS, TASKS, TrainArgs, check_args
+from baselines.train import build_parser
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_importing_the_config_loads_no_torch_sb3_or_supersuit() -> None:
+    code = (
+        "import sys, baselines.config;"
+        "print(sorted(m for m in ('stable_baselines3', 'supersuit', 'torch') if m in sys.modules))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
+    ).stdout.strip()
+    assert out == "[]"
+
+
+def test_tables_are_derived_from_one_source() -> None:
+    assert TASKS == {
+        "navigation": "cooperative_navigation_v0",
+        "prey_predator": "prey_predator_v0",
+        "push": "cooperative_push_v0",
+    }
+    assert tuple(TASKS.values()) == vmpe.TASKS
+    assert REPRS == ("pixels", "segmentation", "tracklets", "state")
+    assert ARCHS == ("cnn", "mlp", "gcn")
+    assert {rep for rep, _ in PAIRS} == set(REPRS)
+    actions = {a.dest: a for a in build_parser()._actions}
+    assert tuple(actions["task"].choices) == tuple(TASKS)
+    assert tuple(actions["repr"].choices) == REPRS
+    assert tuple(actions["arch"].choices) == ARCHS
+
+
+@pytest.mark.parametrize(
+    ("rate", "error"), [(1.0, ValueError), (-0.1, ValueError), ("0.1", TypeError)]
+)
+def test_the_drop_rate_is_checked_by_the_one_function(rate: object, error: type) -> None:
+    with pytest.raises(error, match=r"^--drop-rate must be a float in \[0, 1\)"):
+        check_args(TrainArgs(drop_rate=rate))
