@@ -1,6 +1,7 @@
 """Run arguments, the shared PPO hyperparameters and the valid representation/architecture pairs.
 
-One :class:`PPOConfig` serves every representation: the comparison is never tuned unevenly.
+Plain data (importing it loads no torch, SB3 or SuperSuit). One :class:`PPOConfig` serves every
+representation: the comparison is never tuned unevenly.
 """
 
 from __future__ import annotations
@@ -9,8 +10,15 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
-from baselines.envs import EPISODE_STEPS, TASKS
+from vmpe.registration import SHORT_NAMES
 from wrappers.graph import UNSEEN_MODES
+from wrappers.stream import check_drop_rate
+
+TASKS: dict[str, str] = dict(SHORT_NAMES)
+"""CLI task names and the vmpe task modules they stand for (from vmpe's table of tasks)."""
+
+EPISODE_STEPS = 25
+"""Steps per episode in every vmpe task (``max_cycles``), as in the paper's VMPE."""
 
 BASELINES: dict[tuple[str, str], str] = {
     ("pixels", "cnn"): "None+CNN",
@@ -28,9 +36,11 @@ budget when perception is perfect."""
 PAIRS: dict[tuple[str, str], str] = {**BASELINES, **REFERENCES}
 """Every (representation, architecture) pair that can be trained."""
 
-REPRS = ("pixels", "segmentation", "tracklets", "state")
+REPRS: tuple[str, ...] = tuple(dict.fromkeys(rep for rep, _ in PAIRS))
+"""The representations, in the order of :data:`PAIRS`."""
 
-ARCHS = ("cnn", "mlp", "gcn")
+ARCHS: tuple[str, ...] = tuple(dict.fromkeys(arch for _, arch in PAIRS))
+"""The architectures, in the order of :data:`PAIRS`."""
 
 
 @dataclass(frozen=True)
@@ -40,15 +50,9 @@ class PPOConfig:
     ``num_arenas`` arenas of N agents give ``num_arenas * N`` slots; a rollout is ``n_steps``
     steps of every slot (``n_steps`` a multiple of the 25-step episode).
 
-    How the values were chosen: on the ground-truth state vectors only (``obs_type="state"``, a
-    representation that is not in the comparison), navigation and prey-predator N = 3 at the cpu
-    tier's 300k agent-steps, with a scratch script (SB3's ``MlpPolicy`` with 64-64 heads).
-    There SB3's ``learning_rate=3e-4, gamma=0.99`` stayed at the random level on navigation
-    (-490 on one seed; random is about -430), and ``learning_rate=1e-3, gamma=0.95`` reached
-    about -375 on three seeds. With this package's State+MLP the gap is smaller: navigation
-    -358.2 (SB3's values) vs -329.7, prey-predator +14.7 vs +10.9 (3 seeds each; see
-    docs/results/cpu_tier). The four representations use these values unchanged; nothing was
-    tried on any of them.
+    The values were chosen on the ground-truth state vectors only (a reference outside the
+    comparison), never on the four representations, so none of them is favoured; how they were
+    chosen: docs/results/cpu_tier/README.md.
     """
 
     num_arenas: int = 8
@@ -85,7 +89,7 @@ class TrainArgs:
         out: run directory (results, checkpoints, TensorBoard logs).
         drop_rate: probability of dropping each detection (tracklets only).
         unseen: ``keep`` or ``blank``, what a tracklet node shows in a frame where its track
-            was not seen (tracklets only; see ``wrappers.TrackletGraphs``).
+            was not seen (tracklets only; see ``wrappers.graph.TrackletGraphs``).
         evaluations: number of evaluations over the run (the paper: 60, every 1,000 episodes).
         eval_episodes: episodes per evaluation (the paper: 100).
         checkpoints: checkpoints over the run (plus the final one).
@@ -132,6 +136,19 @@ class TrainArgs:
         rounds = max(1, round(episodes / arenas / max(1, self.evaluations)))
         return rounds * arenas
 
+    def env_kwargs(self) -> dict[str, Any]:
+        """The arguments of ``baselines.envs.make_vmpe_vec_env`` that this run fixes (all but
+        ``num_arenas`` and ``seed``)."""
+        return {
+            "task": self.task,
+            "representation": self.repr,
+            "N": self.agents,
+            "k": self.ppo.k,
+            "history": self.ppo.history,
+            "drop_rate": self.drop_rate,
+            "unseen": self.unseen,
+        }
+
     def identity(self) -> dict[str, Any]:
         """What defines the experiment (a resumed run must match it; the budget may grow)."""
         d = to_dict(self)
@@ -160,8 +177,7 @@ def check_args(args: TrainArgs) -> None:
             f"--drop-rate {args.drop_rate} drops detections, which only --repr tracklets has; "
             f"remove --drop-rate or use --repr tracklets"
         )
-    if not 0.0 <= args.drop_rate < 1.0:
-        raise ValueError(f"--drop-rate must be in [0, 1), got {args.drop_rate}")
+    check_drop_rate("", args.drop_rate, "--drop-rate")
     if args.unseen not in UNSEEN_MODES:
         raise ValueError(f"--unseen must be one of {UNSEEN_MODES}, got {args.unseen!r}")
     if args.unseen != "keep" and args.repr != "tracklets":
