@@ -162,8 +162,8 @@ def update_tracks(
             reach = max_distance * (state.missed + 1)
             block[block > (reach * reach)[:, None]] = np.inf
         block += role_cost.take(state.role, axis=0).take(detections.roles, axis=1)
-        unborn = np.flatnonzero(~state.born)
-        if unborn.size:
+        if not state.born.all():
+            unborn = np.flatnonzero(~state.born)
             base = birth_cost
             if base is None:
                 finite = role_cost[np.isfinite(role_cost)]
@@ -204,7 +204,7 @@ def _assign(block: np.ndarray) -> np.ndarray:
     # Each track's cheapest detection, if all are distinct and inside the gate, is optimal: no
     # assignment costs less than the sum of the rows' minima. (A set of a few ints beats any
     # numpy check here.)
-    if len(set(nearest.tolist())) == t and np.isfinite(block[np.arange(t), nearest]).all():
+    if len(set(nearest.tolist())) == t and block.min(axis=1).max() < np.inf:
         return nearest
     finite = block[np.isfinite(block)]
     if not finite.size:
