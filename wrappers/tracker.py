@@ -36,7 +36,7 @@ image."""
 
 DEFAULT_MAX_DISTANCE = 16.0
 """Default distance gate, in pixels per frame since a track was last seen: over twice the
-fastest step of any vmpe entity in an 84 px image (see docs/benchmarks.md)."""
+fastest step of any vmpe entity in an 84 px image (benchmarks/entity_speed.py)."""
 
 MOTION_MODELS = ("none", "constant_velocity")
 
