@@ -67,8 +67,7 @@ def check_discrete(values: Any, shape: tuple[int, ...], who: str) -> np.ndarray:
                 f"(no-op, left, right, down, up), got {values!r}"
             )
     arr = arr.astype(np.int64, copy=False)
-    # Negative actions read as huge unsigned ones: one reduction checks both bounds.
-    if arr.size and arr.view(np.uint64).max() >= NUM_ACTIONS:
+    if arr.size and (arr.min() < 0 or arr.max() >= NUM_ACTIONS):
         raise ValueError(
             f"{who}: discrete actions must be in 0..{NUM_ACTIONS - 1} "
             f"(no-op, left, right, down, up), got {values!r}"

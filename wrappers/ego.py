@@ -76,9 +76,6 @@ class EgoResolver:
                 f"{who}: ego must be None, a mapping agent -> role or a callable "
                 f"(agent, tracks) -> track index, got {type(ego).__name__}"
             )
-        # The role-based lookup's last state (role and born bytes) and answer.
-        self._key: bytes | None = None
-        self._last = np.empty(0, dtype=np.int64)
         if self.fn is None:
             self._codes = np.array([list(roles).index(self.role_of[a]) for a in self.agents])
         self.who = who
@@ -91,15 +88,10 @@ class EgoResolver:
 
     def resolve(self, state: TrackState) -> np.ndarray:
         """``(A,)`` int64 track index of each agent, -1 where unknown."""
-        if self.fn is None:
-            # Tracks rarely change role or birth, so the last answer is kept for the same ones.
-            key = state.role.tobytes() + state.born.tobytes()
-            if key != self._key:
-                hit = (state.role[None, :] == self._codes[:, None]) & state.born[None, :]
-                first = np.argmax(hit, axis=1) if len(state) else np.zeros(len(self.agents), int)
-                self._last = np.where(hit.any(axis=1), first, -1).astype(np.int64)
-                self._key = key
-            return self._last.copy()
+        if self.fn is None:  # the first born track of each agent's role
+            hit = (state.role[None, :] == self._codes[:, None]) & state.born[None, :]
+            first = np.argmax(hit, axis=1) if len(state) else np.zeros(len(self.agents), int)
+            return np.where(hit.any(axis=1), first, -1).astype(np.int64)
         out = np.empty(len(self.agents), dtype=np.int64)
         for i, agent in enumerate(self.agents):
             value = self.fn(agent, state)

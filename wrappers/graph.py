@@ -35,7 +35,7 @@ from wrappers.tracker import TrackState
 SELF, TEAMMATE = "self", "teammate"
 GEOMETRY = ("x", "y", "d_left", "d_right", "d_top", "d_bottom", "seen", "dx", "dy")
 # Columns within GEOMETRY: x, y and the four edge distances come from one affine map.
-_LEFT, _RIGHT, _SEEN, _DX = (GEOMETRY.index(n) for n in ("d_left", "d_right", "seen", "dx"))
+_SEEN, _DX = (GEOMETRY.index(n) for n in ("seen", "dx"))
 UNSEEN_MODES = ("keep", "blank")
 
 
@@ -87,9 +87,6 @@ class TrackletGraphs:
         self._affine_size = (0, 0)
         self._affine_scaled = self._affine
         self._rows: np.ndarray | None = None
-        self._complete_frames = 0  # latest frames in a row in which every track is present
-        self._rows_cache = np.arange(0)
-        self._ones_cache = np.ones((0, 0), dtype=np.float32)
 
     def feature_names(self) -> tuple[str, ...]:
         """Name of each entry of a node's feature vector (``t-0`` is the latest frame)."""
@@ -105,14 +102,12 @@ class TrackletGraphs:
         high = np.ones(self.frame_size, dtype=np.float32)
         return np.tile(low, self.history), np.tile(high, self.history)
 
-    def _fill(self, rows: np.ndarray, state: TrackState, height: int, width: int) -> bool:
-        """Write one frame's viewer-independent rows into ``rows`` ``(T + 1, F)``; return
-        whether every track is present in it (none left at zeros).
+    def _fill(self, rows: np.ndarray, state: TrackState, height: int, width: int) -> None:
+        """Write one frame's viewer-independent rows into ``rows`` ``(T + 1, F)``.
 
         The last row is padding (left as it is: zeros). Columns 0 and 1 hold "born" and "born
-        with a team role"; ``build`` turns them into the viewer's "self" and "teammate" columns.
-        The offset columns ``dx, dy`` hold half of ``x, y``: ``build`` subtracts the viewer's
-        (halving is exact, so this is bit-identical to halving the difference).
+        with a team role"; ``build`` turns them into the viewer's "self" and "teammate" columns
+        and fills the offsets ``dx, dy``, which depend on the viewer.
         """
         body = rows[: len(state)]
         g = self._geo
@@ -120,14 +115,9 @@ class TrackletGraphs:
         body[:, g : g + _SEEN] = state.xy @ self._affine_for(height, width)
         body[:, g : g + _SEEN] += self._offset
         body[:, g + _SEEN] = state.seen
-        np.multiply(body[:, g : g + 2], 0.5, out=body[:, g + _DX : g + _DX + 2])
-        complete = state.all_born
-        if not complete:
-            body[~state.born] = 0.0
-        if self.unseen == "blank" and not state.seen.all():
+        body[~state.born] = 0.0
+        if self.unseen == "blank":
             body[~state.seen] = 0.0
-            complete = False
-        return complete
 
     def _affine_for(self, height: int, width: int) -> np.ndarray:
         """``(2, 6)``: pixel (x, y) -> (x, y, d_left, d_right, d_top, d_bottom), scaled."""
@@ -140,18 +130,14 @@ class TrackletGraphs:
     def reset(self, state: TrackState, height: int, width: int) -> None:
         """Start a new episode's history, filled with copies of its first frame."""
         self._rows = np.zeros((len(state) + 1, self.history, self.frame_size), dtype=np.float32)
-        complete = self._fill(self._rows[:, 0], state, height, width)
+        self._fill(self._rows[:, 0], state, height, width)
         self._rows[:, 1:] = self._rows[:, :1]
-        self._complete_frames = self.history if complete else 0
 
     def push(self, state: TrackState, height: int, width: int) -> None:
         """Append a frame (the tracks must be the ones of this episode)."""
         assert self._rows is not None, "reset() first"
         self._rows[:, 1:] = self._rows[:, :-1]
-        if self._fill(self._rows[:, 0], state, height, width):
-            self._complete_frames = min(self._complete_frames + 1, self.history)
-        else:
-            self._complete_frames = 0
+        self._fill(self._rows[:, 0], state, height, width)
 
     def build(
         self, state: TrackState, ego: np.ndarray, height: int, width: int
@@ -171,77 +157,38 @@ class TrackletGraphs:
         """
         assert self._rows is not None, "reset() first"
         t, a, k1 = len(state), ego.shape[0], self.k + 1
-        everyone = -1 not in ego.tolist()
-        all_born = state.all_born
-        if everyone:
-            origin = state.xy.take(ego, axis=0)
-        else:
-            known = ego >= 0
-            centre = np.array([(width - 1) / 2.0, (height - 1) / 2.0])
-            origin = np.tile(centre, (a, 1))
-            origin[known] = state.xy[ego[known]]
+        known = ego >= 0
+        origin = np.full((a, 2), ((width - 1) / 2.0, (height - 1) / 2.0))  # unknown: the centre
+        origin[known] = state.xy[ego[known]]
         dist = cdist(origin, state.xy, "sqeuclidean")
-        if not all_born:
-            dist[:, ~state.born] = np.inf
-        # Own track first; an agent whose track is unknown gets a padding row in its place.
-        if everyone:
-            dist.put(self._agent_rows(a) * t + ego, -1.0)  # (i, ego[i]), flat
-        else:
-            dist[np.flatnonzero(known), ego[known]] = -1.0
-        order = dist.argsort(axis=1, kind="stable")[:, :k1]  # the method skips a dispatch
-        if everyone and all_born and order.shape[1] == k1:
-            # The common case: no padding, and each agent's own track is its first node.
-            nodes = self._rows.take(order, axis=0)  # (A, K + 1, history, F)
-            nodes[:, 0, :, 1] = 0.0
-            nodes[:, 1:, :, 0] = 0.0
-            self._offsets(nodes, every_frame=self._complete_frames >= self.history)
-            return nodes.reshape(a, k1, self.node_size), self._ones(a, k1), order
+        dist[:, ~state.born] = np.inf  # unborn tracks sort last
+        dist[known, ego[known]] = -1.0  # the agent's own track sorts first
+        # Track index of each node; t (the zero padding row) where there is no track.
         index = np.full((a, k1), t, dtype=np.int64)
-        index[:, : order.shape[1]] = order
-        if not all_born:
-            index[:, : order.shape[1]][np.isinf(dist[self._agent_rows(a)[:, None], order])] = t
-        if not everyone:
+        index[:, : min(t, k1)] = np.argsort(dist, axis=1, kind="stable")[:, :k1]
+        index[:, int(state.born.sum()) :] = t
+        if not known.all():  # an agent whose own track is unknown gets padding in its place
             index[~known, 1:] = index[~known, :-1]
             index[~known, 0] = t
-        valid = index < t
-        nodes = self._rows.take(index, axis=0)
-        own = (index == ego[:, None])[:, :, None]
-        nodes[..., 0] *= own
-        nodes[..., 1] *= ~own
+        nodes = self._rows.take(index, axis=0)  # (A, K + 1, history, F)
         self._offsets(nodes)
+        # Node 0 is the agent's own track (or padding): "born" becomes "self" there only, and
+        # "born with a team role" becomes "teammate" everywhere else.
+        nodes[:, 1:, :, 0] = 0.0
+        nodes[:, 0, :, 1] = 0.0
+        valid = index < t
         return (
             nodes.reshape(a, k1, self.node_size),
             valid.astype(np.float32),
             np.where(valid, index, -1),
         )
 
-    def _offsets(self, nodes: np.ndarray, every_frame: bool = False) -> None:
-        """Turn the half positions in ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)`` into
-        offsets from node 0 (own or padding).
-
-        ``every_frame``: every node has every frame (no zero frame), so no frame needs the
-        check.
-        """
+    def _offsets(self, nodes: np.ndarray) -> None:
+        """Fill ``dx, dy`` of ``nodes`` ``(A, K + 1, history, F)``: each node's offset from node 0
+        (the agent's own, or padding), halved, where both frames exist (column 0, "born", is
+        exactly 1 in a frame that exists and 0 in one that does not)."""
         g = self._geo
-        a, _, history, size = nodes.shape
-        # Subtracting a zero-padded copy of node 0 is one contiguous pass over ``nodes``; the
-        # other columns lose +0.0, which changes no value.
-        own = np.zeros((a, 1, history, size), dtype=np.float32)
-        own[..., g + _DX : g + _DX + 2] = nodes[:, :1, :, g + _DX : g + _DX + 2]
-        nodes -= own
-        if not every_frame:
-            # d_left + d_right is 1 in a frame that exists and 0 in a zero (missing) frame.
-            exists = nodes[..., g + _LEFT] + nodes[..., g + _RIGHT] > 0.5
-            exists &= exists[:, :1]
-            nodes[..., g + _DX : g + _DX + 2] *= exists[..., None]
-
-    def _ones(self, a: int, k1: int) -> np.ndarray:
-        """A fresh all-ones mask (copied from a cached one: cheaper than allocating)."""
-        if self._ones_cache.shape != (a, k1):
-            self._ones_cache = np.ones((a, k1), dtype=np.float32)
-        return self._ones_cache.copy()
-
-    def _agent_rows(self, a: int) -> np.ndarray:
-        if self._rows_cache.shape[0] != a:
-            self._rows_cache = np.arange(a)
-        return self._rows_cache
+        offset = nodes[..., g + _DX : g + _DX + 2]
+        np.subtract(nodes[..., g : g + 2], nodes[:, :1, :, g : g + 2], out=offset)
+        offset *= 0.5
+        offset *= nodes[..., :1] * nodes[:, :1, :, :1]

@@ -239,31 +239,23 @@ def index_of(nodes: np.ndarray, graphs: TrackletGraphs) -> int:
     return int(np.flatnonzero(frame(nodes, graphs)["cat"][0, :, 2])[0])
 
 
-def test_the_every_frame_shortcut_equals_checking_every_frame() -> None:
-    """Births, misses and blank frames in random order: the offsets' shortcut (taken while
-    every track has had every frame of the history) never changes a node."""
+def test_offsets_agree_under_births_misses_and_blank_frames() -> None:
+    """Births, misses and blank frames in random order: every frame's offsets are the
+    independently computed ones (zero where either frame is missing)."""
     rng = np.random.default_rng(0)
     for unseen in ("keep", "blank"):
         graphs = TrackletGraphs(ROLES, ("agent_0", "agent_1"), k=3, history=3, unseen=unseen)
         tracker = Tracker(n_tracks=4)
         xy = rng.uniform(0, 83, (4, 2))
         roles = np.array([0, 1, 2, 2])
-        shortcuts = 0
         for step in range(60):
             present = rng.random(4) > (0.6 if step < 3 else 0.1)
             d = Detections(xy[present], roles[present], ROLES)
             state = tracker.update(d)
             (graphs.reset if step == 0 else graphs.push)(state, 84, 84)
             nodes, _, _ = graphs.build(state, np.array([0, 1]), 84, 84)
-            complete = graphs._complete_frames
-            shortcuts += complete >= graphs.history
-            graphs._complete_frames = 0  # forces the frame-by-frame check
-            checked, _, _ = graphs.build(state, np.array([0, 1]), 84, 84)
-            np.testing.assert_array_equal(nodes, checked)
             for t in range(3):
                 np.testing.assert_allclose(
-                    frame(checked, graphs, t)["offset"], expected_offsets(checked, graphs, t)
+                    frame(nodes, graphs, t)["offset"], expected_offsets(nodes, graphs, t)
                 )
-            graphs._complete_frames = complete
             xy = np.clip(xy + rng.normal(0, 1.0, xy.shape), 0, 83)
-        assert shortcuts > 5
