@@ -21,6 +21,7 @@ from typing import Any
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
+from baselines.policies import resolve_device
 from baselines.results import read_json, write_json
 
 
@@ -75,19 +76,21 @@ def resolve_model_path(path: str | Path) -> Path:
     return path
 
 
-def load_model(path: str | Path, env: VecEnv | None = None) -> PPO:
-    """Load a PPO model, turning every way a file can be wrong into a :class:`CheckpointError`.
+def load_model(path: str | Path, env: VecEnv | None = None, device: str = "auto") -> PPO:
+    """Load a PPO model onto ``device`` (a checkpoint saved on either device loads on either),
+    turning every way a file can be wrong into a :class:`CheckpointError`.
 
     With ``env``, its observation and action spaces must equal the model's.
     """
     path = resolve_model_path(path)
+    where = resolve_device(device)
     if not zipfile.is_zipfile(path):
         raise CheckpointError(
             f"{path} is not a stable-baselines3 checkpoint (not a zip archive: the file is "
             f"corrupt or something else); use a model.zip written by python -m baselines.train"
         )
     try:
-        model = PPO.load(path, device="cpu")
+        model = PPO.load(path, device=where)
     except Exception as err:  # SB3 raises many kinds for a damaged archive
         raise CheckpointError(
             f"{path} could not be loaded as a PPO model ({type(err).__name__}: {err}); the file "

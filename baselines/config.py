@@ -42,6 +42,9 @@ REPRS: tuple[str, ...] = tuple(dict.fromkeys(rep for rep, _ in PAIRS))
 ARCHS: tuple[str, ...] = tuple(dict.fromkeys(arch for _, arch in PAIRS))
 """The architectures, in the order of :data:`PAIRS`."""
 
+DEVICES = ("auto", "cpu", "cuda")
+"""Where torch trains and evaluates: ``auto`` is a GPU where torch sees one, else the CPU."""
+
 
 @dataclass(frozen=True)
 class PPOConfig:
@@ -53,10 +56,15 @@ class PPOConfig:
     The values were chosen on the ground-truth state vectors only (a reference outside the
     comparison), never on the four representations, so none of them is favoured; how they were
     chosen: docs/results/cpu_tier/README.md.
+
+    Rollout shape: 32 arenas x 25 steps (one episode of each arena per rollout), for every
+    representation alike. Until 2026-12-16 it was 8 arenas x 100 steps: the same 2,400
+    agent-steps per rollout at N = 3 and the same minibatches, in a quarter of the env and
+    policy calls. The cpu tier in docs/results was made with 8 x 100.
     """
 
-    num_arenas: int = 8
-    n_steps: int = 100
+    num_arenas: int = 32
+    n_steps: int = 25
     minibatches: int = 4
     n_epochs: int = 4
     learning_rate: float = 1e-3
@@ -95,6 +103,10 @@ class TrainArgs:
         checkpoints: checkpoints over the run (plus the final one).
         max_minutes: stop training after this wall time (0: no limit); the run then ends early.
         progress: show a progress bar.
+        device: ``auto`` (a GPU where torch sees one, else the CPU), ``cpu`` or ``cuda``.
+        threads: torch threads for the PPO updates (0: every core); rollouts always use one,
+            since the env work is single-threaded. How a run is executed, not what it is:
+            neither this nor ``device`` is part of :meth:`identity`.
         ppo: the shared hyperparameters.
     """
 
@@ -112,6 +124,8 @@ class TrainArgs:
     checkpoints: int = 4
     max_minutes: float = 0.0
     progress: bool = True
+    device: str = "auto"
+    threads: int = 0
     ppo: PPOConfig = field(default_factory=PPOConfig)
 
     @property
@@ -152,7 +166,7 @@ class TrainArgs:
     def identity(self) -> dict[str, Any]:
         """What defines the experiment (a resumed run must match it; the budget may grow)."""
         d = to_dict(self)
-        for key in ("timesteps", "out", "progress", "max_minutes"):
+        for key in ("timesteps", "out", "progress", "max_minutes", "device", "threads"):
             d.pop(key)
         return d
 
@@ -184,6 +198,10 @@ def check_args(args: TrainArgs) -> None:
         raise ValueError(
             f"--unseen {args.unseen} is a tracklets option; remove --unseen or use --repr tracklets"
         )
+    if args.device not in DEVICES:
+        raise ValueError(f"--device must be one of {DEVICES}, got {args.device!r}")
+    if args.threads < 0:
+        raise ValueError(f"--threads must be >= 0 (0: every core), got {args.threads}")
     if args.agents < 1:
         raise ValueError(f"--agents must be >= 1, got {args.agents}")
     if args.task == "prey_predator" and args.agents % 3:

@@ -23,7 +23,7 @@ from typing import Any
 import torch
 
 from baselines.checkpoints import CheckpointError, check_spaces, load_model, resolve_model_path
-from baselines.config import TASKS, TrainArgs, check_args, from_dict
+from baselines.config import DEVICES, TASKS, TrainArgs, check_args, from_dict
 from baselines.envs import make_vmpe_vec_env
 from baselines.evaluation import model_act, random_act, summarize, team_returns
 from baselines.gif import record_gif
@@ -54,15 +54,17 @@ def evaluate(
     agents: int | None = None,
     gif: str | Path | None = None,
     random_baseline: bool = False,
+    device: str = "auto",
 ) -> dict[str, Any]:
-    """Evaluate ``checkpoint`` on ``episodes`` episodes (arena ``j`` seeded ``seed + j``).
+    """Evaluate ``checkpoint`` on ``episodes`` episodes (arena ``j`` seeded ``seed + j``), with
+    the policy on ``device`` (``auto``: a GPU where torch sees one).
 
     Returns the paper-convention ``mean``/``std``, the team return's, the per-episode team
     returns, and with ``random_baseline`` the same for uniformly random actions.
     """
     torch.set_num_threads(1)
     path = resolve_model_path(checkpoint)
-    model = load_model(path)
+    model = load_model(path, device=device)
     args = run_args(model, path)
     changes = {k: v for k, v in (("task", task), ("agents", agents)) if v is not None}
     args = dataclasses.replace(args, **changes)
@@ -105,6 +107,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--gif", default=None, help="write one episode (tracks drawn) to this GIF")
     p.add_argument("--random", action="store_true", help="also evaluate random actions")
     p.add_argument("--json", default=None, help="write the results to this JSON file")
+    p.add_argument("--device", choices=DEVICES, default="auto", help="auto: a GPU if any")
     return p
 
 
@@ -122,6 +125,7 @@ def main(argv: list[str] | None = None) -> int:
             agents=ns.agents,
             gif=ns.gif,
             random_baseline=ns.random,
+            device=ns.device,
         )
     except (CheckpointError, ValueError) as err:
         print(f"baselines.evaluate: error: {err}", file=sys.stderr)

@@ -206,4 +206,7 @@ class SmallCNN(BaseFeaturesExtractor):
         self.linear = nn.Sequential(nn.Linear(flat, int(features_dim)), nn.ReLU())
 
     def forward(self, observations: torch.Tensor) -> torch.Tensor:
-        return self.linear(self.cnn(observations))
+        # Channels-last input takes the convolutions' faster CPU kernels: the same outputs,
+        # about 1.2x faster updates (docs/benchmarks.md, "Training throughput").
+        images = observations.contiguous(memory_format=torch.channels_last)
+        return self.linear(self.cnn(images))

@@ -1,14 +1,15 @@
-"""The main job: train Tracklets+GCN on navigation N=3 for a few minutes, then show what it learnt.
+"""The main job: train Tracklets+GCN on navigation N=3, then show what it learnt.
 
 Example::
 
-    python -m baselines.main_job --minutes 5 --out runs/main
+    python -m baselines.main_job --out runs/main
 
-Steps: (1) ``baselines.train`` with ``--repr tracklets --arch gcn`` on ``navigation`` N=3,
-stopped at ``--minutes`` of wall time; (2) evaluation of the trained team and of a uniformly
-random policy on the same episodes; (3) ``curve.png``, the learning curve with the random
-policy's level; (4) ``trained.gif`` and ``random.gif``, one episode each, the tracks and agent 0's
-graph drawn over the frames; (5) ``summary.json``. All of it goes to ``--out``.
+Steps: (1) ``baselines.train`` with ``--repr tracklets --arch gcn`` on ``navigation`` N=3 for a
+fixed agent-step budget (``--timesteps``; the same command gives the same scores on any machine;
+``--minutes`` can cap the wall time instead); (2) evaluation of the trained team and of a
+uniformly random policy on the same episodes; (3) ``curve.png``, the learning curve with the
+random policy's level; (4) ``trained.gif`` and ``random.gif``, one episode each, the tracks and
+agent 0's graph drawn over the frames; (5) ``summary.json``. All of it goes to ``--out``.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from baselines.config import TrainArgs
+from baselines.config import DEVICES, TrainArgs
 from baselines.envs import make_vmpe_vec_env
 from baselines.evaluate import evaluate
 from baselines.evaluation import random_act
@@ -27,9 +28,9 @@ from baselines.gif import record_gif
 from baselines.results import write_json
 from baselines.train import EVAL_SEED, run
 
-AGENT_STEPS_PER_S = 2500
-"""Planning rate of Tracklets+GCN training on one core, evaluation aside: a little below the
-measured rate (docs/results/cpu_tier/README.md), so the budget fits the minutes."""
+BUDGET = 750_000
+"""Default training budget in agent-steps: about 5 minutes in all on this project's 2-core
+machine (docs/results/main_job)."""
 
 
 @dataclass
@@ -37,18 +38,21 @@ class MainJobArgs:
     """Arguments of the main job.
 
     Attributes:
-        minutes: wall-time budget of the training.
+        timesteps: agent-step budget of the training.
+        minutes: optional wall-time cap of the training (0: none); a capped run trains fewer
+            agent-steps on a slower machine, so its scores depend on the machine.
         out: output directory.
-        timesteps: agent-step budget; default ``minutes * 60 * AGENT_STEPS_PER_S``.
         seed: training seed.
         episodes: evaluation episodes for the trained-vs-random comparison.
+        device: ``auto``, ``cpu`` or ``cuda``.
     """
 
-    minutes: float = 5.0
+    timesteps: int = BUDGET
+    minutes: float = 0.0
     out: str = "runs/main"
-    timesteps: int | None = None
     seed: int = 0
     episodes: int = 100
+    device: str = "auto"
 
 
 def curve_png(results: dict[str, Any], random_mean: float, path: Path) -> Path:
@@ -80,22 +84,28 @@ def curve_png(results: dict[str, Any], random_mean: float, path: Path) -> Path:
 def main_job(a: MainJobArgs) -> dict[str, Any]:
     """Train, evaluate against a random policy, and write the curve, the GIFs and a summary."""
     out = Path(a.out)
-    timesteps = a.timesteps or max(1, int(a.minutes * 60 * AGENT_STEPS_PER_S))
     train_args = TrainArgs(
         task="navigation",
         agents=3,
         repr="tracklets",
         arch="gcn",
-        timesteps=timesteps,
+        timesteps=a.timesteps,
         seed=a.seed,
         out=str(out / "train"),
         evaluations=30,
         eval_episodes=20,
         max_minutes=a.minutes,
         progress=sys.stderr.isatty(),
+        device=a.device,
     )
     results = run(train_args, resume=(out / "train" / "config.json").exists())
-    ev = evaluate(out / "train", episodes=a.episodes, gif=out / "trained.gif", random_baseline=True)
+    ev = evaluate(
+        out / "train",
+        episodes=a.episodes,
+        gif=out / "trained.gif",
+        random_baseline=True,
+        device=a.device,
+    )
     one = make_vmpe_vec_env(num_arenas=1, **train_args.env_kwargs())
     record_gif(random_act(one.num_envs, 5, EVAL_SEED), one, out / "random.gif", seed=EVAL_SEED)
     one.close()
@@ -120,17 +130,23 @@ def main(argv: list[str] | None = None) -> int:
         prog="python -m baselines.main_job", description=__doc__.split("\n\n")[0]
     )
     d = MainJobArgs()
-    p.add_argument("--minutes", type=float, default=d.minutes, help="training wall time")
+    p.add_argument("--timesteps", type=int, default=d.timesteps, help="agent-step budget")
+    p.add_argument(
+        "--minutes", type=float, default=d.minutes, help="optional training wall-time cap"
+    )
     p.add_argument("--out", default=d.out)
-    p.add_argument("--timesteps", type=int, default=None, help="agent-step budget (optional)")
     p.add_argument("--seed", type=int, default=d.seed)
     p.add_argument("--episodes", type=int, default=d.episodes)
+    p.add_argument("--device", choices=DEVICES, default=d.device, help="auto: a GPU if any")
     ns = p.parse_args(argv)
-    if ns.minutes <= 0:
-        print("baselines.main_job: error: --minutes must be > 0", file=sys.stderr)
+    if ns.minutes < 0 or ns.timesteps < 1:
+        print(
+            "baselines.main_job: error: --timesteps must be >= 1 and --minutes >= 0 (0: no cap)",
+            file=sys.stderr,
+        )
         return 2
     try:
-        s = main_job(MainJobArgs(ns.minutes, ns.out, ns.timesteps, ns.seed, ns.episodes))
+        s = main_job(MainJobArgs(ns.timesteps, ns.minutes, ns.out, ns.seed, ns.episodes, ns.device))
     except (ValueError, FileExistsError) as err:
         print(f"baselines.main_job: error: {err}", file=sys.stderr)
         return 2

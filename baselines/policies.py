@@ -8,7 +8,7 @@ from gymnasium import spaces
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecEnv
 
-from baselines.config import PPOConfig
+from baselines.config import DEVICES, PPOConfig
 from baselines.extractors import (
     GCNExtractor,
     SmallCNN,
@@ -56,10 +56,31 @@ def policy_spec(
     return "MultiInputPolicy", {**extractor, **heads}
 
 
+def resolve_device(device: str) -> str:
+    """``auto`` -> ``cuda`` where torch sees a GPU, else ``cpu``; ``cuda`` without one raises."""
+    import torch
+
+    if device not in DEVICES:
+        raise ValueError(f"device must be one of {DEVICES}, got {device!r}")
+    if device == "auto":
+        return "cuda" if torch.cuda.is_available() else "cpu"
+    if device == "cuda" and not torch.cuda.is_available():
+        raise ValueError(
+            "device 'cuda' was asked for, but torch sees no GPU (a CPU build of torch, or no "
+            "driver); use --device auto or cpu"
+        )
+    return device
+
+
 def make_model(
-    arch: str, venv: VecEnv, ppo: PPOConfig, seed: int, tensorboard_log: str | None = None
+    arch: str,
+    venv: VecEnv,
+    ppo: PPOConfig,
+    seed: int,
+    tensorboard_log: str | None = None,
+    device: str = "auto",
 ) -> PPO:
-    """A PPO model on ``venv`` with the shared hyperparameters (CPU)."""
+    """A PPO model on ``venv`` with the shared hyperparameters, on ``device``."""
     policy, policy_kwargs = policy_spec(arch, ppo, venv.observation_space)
     rollout = venv.num_envs * ppo.n_steps
     return PPO(
@@ -78,6 +99,6 @@ def make_model(
         policy_kwargs=policy_kwargs,
         tensorboard_log=tensorboard_log,
         seed=seed,
-        device="cpu",
+        device=resolve_device(device),
         verbose=0,
     )

@@ -21,7 +21,9 @@ from __future__ import annotations
 import argparse
 import concurrent.futures as cf
 import dataclasses
+import json
 import multiprocessing
+import os
 import sys
 import time
 from dataclasses import dataclass, field
@@ -30,7 +32,17 @@ from typing import Any
 
 import numpy as np
 
-from baselines.config import BASELINES, REFERENCES, TASKS, PPOConfig, TrainArgs, from_dict, to_dict
+from baselines.config import (
+    BASELINES,
+    DEVICES,
+    EPISODE_STEPS,
+    REFERENCES,
+    TASKS,
+    PPOConfig,
+    TrainArgs,
+    from_dict,
+    to_dict,
+)
 from baselines.envs import make_vmpe_vec_env
 from baselines.evaluation import paper_reward, random_act, team_returns
 from baselines.report import claims, curves_png, table1, table2, unseen_of
@@ -93,6 +105,15 @@ TIERS: dict[str, Tier] = {
         eval_episodes=20,
         dropout_cells=(("navigation", 3),),
     ),
+    "table1": Tier(
+        "table1",
+        cells=(*N3, ("navigation", 6), ("prey_predator", 6), ("push", 6)),
+        seeds=(0, 1, 2),
+        timesteps=1_000_000,
+        evaluations=40,
+        eval_episodes=20,
+        dropout_cells=(),
+    ),
     "large": Tier(
         "large",
         cells=(*N3, ("navigation", 6), ("prey_predator", 6), ("push", 6)),
@@ -103,7 +124,8 @@ TIERS: dict[str, Tier] = {
         dropout_cells=(("navigation", 3), ("prey_predator", 6), ("push", 3)),
     ),
 }
-"""The tiers: ``smoke`` (seconds), ``cpu`` (default, ~2 h on 2 cores), ``large`` (a cluster)."""
+"""The tiers: ``smoke`` (seconds), ``cpu`` (default, ~2 h on 2 cores), ``table1`` (all six
+columns of Table I at 1M agent-steps, 3 seeds), ``large`` (a cluster)."""
 
 
 def plan(tier: Tier, out: Path) -> list[TrainArgs]:
@@ -168,8 +190,10 @@ def finished(args: TrainArgs) -> dict[str, Any] | None:
     except ValueError:
         return None
     try:
-        # Through TrainArgs, so that a field added since (at its default) still matches.
-        same = to_dict(from_dict(results.get("config", {}))) == to_dict(args)
+        # Through TrainArgs, so that a field added since (at its default) still matches; how
+        # a run was executed (device, threads, progress bar) does not matter.
+        done = from_dict(results.get("config", {}))
+        same = done.identity() == args.identity() and done.timesteps == args.timesteps
     except TypeError:  # a field that no longer exists
         return None
     return results if same and results.get("status") == "done" else None
@@ -185,15 +209,22 @@ def run_one(config: dict[str, Any]) -> dict[str, Any]:
 
 
 def reproduce(
-    tier: Tier, out: Path, jobs: int, log: Any = sys.stdout, report_only: bool = False
+    tier: Tier,
+    out: Path,
+    jobs: int,
+    log: Any = sys.stdout,
+    report_only: bool = False,
+    device: str = "auto",
 ) -> dict[str, Any]:
     """Run (or reuse) every run of ``tier``, then write the tables, the figure and a summary.
 
-    ``report_only``: train nothing; report the runs that have already finished.
+    ``report_only``: train nothing; report the runs that have already finished. Runs go to
+    ``device``; each of the ``jobs`` parallel runs updates on its share of the cores.
     """
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
-    runs = plan(tier, out)
+    threads = max(1, len(os.sched_getaffinity(0)) // jobs)
+    runs = [dataclasses.replace(args, device=device, threads=threads) for args in plan(tier, out)]
     results: list[dict[str, Any]] = []
     todo = []
     for args in runs:
@@ -255,6 +286,49 @@ def random_reference(tier: Tier, repeats: int = 10) -> dict[tuple[str, int], tup
         venv.close()
         out[(task, n)] = (float(np.mean(per_seed)), float(np.std(per_seed)))
     return out
+
+
+RATES = Path(__file__).resolve().parents[1] / "docs" / "training_rates.json"
+"""Training agent-steps/s per representation and team size, as ``benchmarks/training.py
+--json`` measured them (the repository's copy; absent from an installed wheel)."""
+
+
+def estimate_hours(runs: list[TrainArgs], rates: dict[str, float]) -> list[float]:
+    """Each run's estimated wall time in hours when it runs alone, from the measured rates.
+
+    Evaluation is counted at the training rate (it has no updates, so this overestimates).
+    A run whose representation and team size were not measured is ``nan``.
+    """
+    hours = []
+    for args in runs:
+        rate = rates.get(f"{args.repr}+{args.arch} N={args.agents}")
+        steps = args.total_timesteps() + args.evaluations * args.eval_episodes * (
+            EPISODE_STEPS * args.agents
+        )
+        hours.append(float("nan") if rate is None else steps / rate / 3600)
+    return hours
+
+
+def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float:
+    """Print every run of ``tier`` with its estimated wall time; return the total in hours."""
+    runs = plan(tier, out)
+    rates = json.loads(RATES.read_text())["rates"] if RATES.exists() else {}
+    hours = estimate_hours(runs, rates)
+    print(f"{tier.name} tier: {len(runs)} runs, {jobs} at a time (rates: {RATES})", file=log)
+    for args, h in zip(runs, hours, strict=True):
+        name = Path(args.out).name
+        print(f"  {name}: {args.total_timesteps():,} agent-steps, ~{h * 60:.0f} min", file=log)
+    serial = float(np.nansum(hours))
+    missing = int(np.isnan(hours).sum())
+    # Parallel runs share the cores, so they gain at most min(jobs, cores) over one at a time.
+    best = serial / min(jobs, len(os.sched_getaffinity(0)))
+    print(
+        f"estimated wall time: {serial:.1f} h one run at a time; with --jobs {jobs}, no less "
+        f"than {best:.1f} h"
+        + (f" ({missing} runs without a measured rate left out)" if missing else ""),
+        file=log,
+    )
+    return serial
 
 
 def _progress(log: Any, i: int, total: int, r: dict[str, Any]) -> None:
@@ -386,6 +460,12 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="run only these tasks' cells of the tier (default: all of them)",
     )
+    p.add_argument("--device", choices=DEVICES, default="auto", help="auto: a GPU if any")
+    p.add_argument(
+        "--plan",
+        action="store_true",
+        help="train nothing: print each run with its estimated wall time (measured rates)",
+    )
     p.add_argument(
         "--report-only",
         action="store_true",
@@ -413,7 +493,11 @@ def main(argv: list[str] | None = None) -> int:
         print("baselines.reproduce: error: --jobs must be >= 1", file=sys.stderr)
         return 2
     out = Path(ns.out or f"runs/reproduce_{ns.tier}")
-    reproduce(only_tasks(TIERS[ns.tier], ns.tasks), out, ns.jobs, report_only=ns.report_only)
+    tier = only_tasks(TIERS[ns.tier], ns.tasks)
+    if ns.plan:
+        print_plan(tier, out, ns.jobs)
+        return 0
+    reproduce(tier, out, ns.jobs, report_only=ns.report_only, device=ns.device)
     return 0
 
 

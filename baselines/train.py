@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -26,7 +27,7 @@ from typing import Any
 
 import torch
 from stable_baselines3 import PPO
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.vec_env import VecEnv, VecMonitor, VecNormalize
 
 from baselines.checkpoints import (
@@ -40,6 +41,7 @@ from baselines.checkpoints import (
 )
 from baselines.config import (
     ARCHS,
+    DEVICES,
     EPISODE_STEPS,
     REPRS,
     TASKS,
@@ -153,6 +155,29 @@ class ProtocolCallback(BaseCallback):
         return True
 
 
+class UpdateThreads(BaseCallback):
+    """Torch on one thread while collecting rollouts (the env work is single-threaded, and a
+    second thread only contends with it) and on ``threads`` threads for each PPO update."""
+
+    def __init__(self, threads: int) -> None:
+        super().__init__()
+        self.threads = threads
+
+    def _on_rollout_start(self) -> None:
+        torch.set_num_threads(1)
+
+    def _on_rollout_end(self) -> None:
+        torch.set_num_threads(self.threads)
+
+    def _on_step(self) -> bool:
+        return True
+
+
+def update_threads(args: TrainArgs) -> int:
+    """The run's update threads: ``args.threads``, or every core this process may use."""
+    return args.threads or len(os.sched_getaffinity(0))
+
+
 def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: str) -> dict:
     """Write ``results.json`` and ``evaluations.csv``; return the results."""
     steps = int(cb.num_timesteps)
@@ -238,13 +263,15 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
 
     state = None
     if folder is not None:
-        model: PPO = load_model(folder / "model.zip")
+        model: PPO = load_model(folder / "model.zip", device=args.device)
         check_spaces(model, venv, folder / "model.zip")
         model.set_env(venv)
         model.tensorboard_log = str(run_dir / "tb")
         state = load_state(folder)
     else:
-        model = make_model(args.arch, venv, args.ppo, args.seed, str(run_dir / "tb"))
+        model = make_model(
+            args.arch, venv, args.ppo, args.seed, str(run_dir / "tb"), device=args.device
+        )
     model.baselines_config = to_dict(args)
 
     callback = ProtocolCallback(args, eval_env, run_dir, normalizer, state)
@@ -253,7 +280,7 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
     if remaining > 0:
         model.learn(
             total_timesteps=remaining,
-            callback=callback,
+            callback=CallbackList([callback, UpdateThreads(update_threads(args))]),
             progress_bar=args.progress,
             reset_num_timesteps=folder is None,
             tb_log_name="ppo",
@@ -306,6 +333,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--max-minutes", type=float, default=d.max_minutes, help="wall-time cap (0: none)"
     )
+    p.add_argument("--device", choices=DEVICES, default=d.device, help="auto: a GPU if any")
+    p.add_argument(
+        "--threads", type=int, default=d.threads, help="torch threads for updates (0: all cores)"
+    )
     p.add_argument("--resume", action="store_true", help="continue the run in --out")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument(
@@ -356,6 +387,8 @@ def args_from_cli(argv: list[str] | None = None) -> tuple[TrainArgs, bool]:
         checkpoints=ns.checkpoints,
         max_minutes=ns.max_minutes,
         progress=not ns.no_progress,
+        device=ns.device,
+        threads=ns.threads,
         ppo=parse_ppo_overrides(ns.ppo),
     )
     return args, ns.resume

@@ -25,6 +25,7 @@ import statistics
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 PAIRS = (
     ("pixels", "cnn"),
@@ -119,6 +120,12 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--reprs", nargs="+", default=[f"{r}+{a}" for r, a in PAIRS])
     parser.add_argument("--no-peers", action="store_true")
+    parser.add_argument(
+        "--json",
+        default=None,
+        help="merge the last root's medians into this file (docs/training_rates.json is what "
+        "baselines.reproduce --plan reads)",
+    )
     parser.add_argument("--child", nargs="+", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:
@@ -173,6 +180,20 @@ def main() -> None:
         print(f"| {name} {label.split(' ')[1]} | " + " | ".join(cells) + f" | {rss:.0f} |")
     for label, _ in peers:
         print(f"| peer {label} | {median[(label, 'peer')]:,.0f} | {memory[(label, 'peer')]:.0f} |")
+    if args.json:
+        path = Path(args.json)
+        record = json.loads(path.read_text()) if path.exists() else {"rates": {}}
+        last = str(roots[-1])
+        for label, _ in jobs:
+            record["rates"][label] = median[(label, last)]
+        record.setdefault("measurements", []).append(
+            {
+                "date": time.strftime("%Y-%m-%d"),
+                "command": " ".join(["python", *sys.argv]),
+                "runs": [label for label, _ in jobs],
+            }
+        )
+        path.write_text(json.dumps(record, indent=2, sort_keys=True) + "\n")
     if peers and 3 in args.agents:
         last = str(roots[-1])
         for ours, peer in (

@@ -150,3 +150,17 @@ def test_finished_runs_from_before_a_new_field_are_reused(tmp_path: Path) -> Non
         json.dumps({"config": {**old_config, "gone": 1}, "status": "done"})
     )
     assert finished(args) is None
+
+
+def test_plan_estimates_every_run_of_table1_from_the_measured_rates(tmp_path: Path) -> None:
+    import io
+
+    from baselines.reproduce import TIERS, plan, print_plan
+
+    log = io.StringIO()
+    hours = print_plan(TIERS["table1"], tmp_path, jobs=1, log=log)
+    lines = log.getvalue().splitlines()
+    assert len(lines) == len(plan(TIERS["table1"], tmp_path)) + 2 == 92
+    assert "left out" not in lines[-1]  # every representation and team size was measured
+    assert 0 < hours < float("inf")
+    assert all(line.strip().endswith(" min") for line in lines[1:-1])
