@@ -320,11 +320,12 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
         print(f"  {name}: {args.total_timesteps():,} agent-steps, ~{h * 60:.0f} min", file=log)
     serial = float(np.nansum(hours))
     missing = int(np.isnan(hours).sum())
-    # Parallel runs share the cores, so they gain at most min(jobs, cores) over one at a time.
-    best = serial / min(jobs, len(os.sched_getaffinity(0)))
+    # Parallel runs share the cores: at best they gain min(jobs, cores) over one at a time.
+    shared = serial / min(jobs, len(os.sched_getaffinity(0)))
     print(
-        f"estimated wall time: {serial:.1f} h one run at a time; with --jobs {jobs}, no less "
-        f"than {best:.1f} h"
+        f"estimated wall time: {serial:.1f} h one run at a time; with --jobs {jobs}, about "
+        f"{shared:.1f} h if the runs share the cores perfectly (evaluation is counted at the "
+        f"training rate: an overestimate)"
         + (f" ({missing} runs without a measured rate left out)" if missing else ""),
         file=log,
     )
