@@ -31,8 +31,9 @@ from scipy.spatial.distance import cdist
 from wrappers.detections import Detections
 
 DEFAULT_ROLE_COST = 1e8
-"""The default birth cost, in squared pixels: more than any squared distance in a 7,000 px
-image."""
+"""A finite cost in squared pixels, more than any squared distance in a 7,000 px image: the
+default birth cost, and, passed as ``role_distance``, the paper's zero-one role loss at a scale
+where a track changes role only when no detection of its own role fits."""
 
 DEFAULT_MAX_DISTANCE = 16.0
 """Default distance gate, in pixels per frame since a track was last seen: over twice the

@@ -37,5 +37,6 @@ def test_building_blocks_are_importable_from_their_modules() -> None:
 
     for obj in (EgoByOrder, EgoResolver, TrackletGraphs, TrackletStream, init_tracks):
         assert callable(obj)
+        assert not hasattr(wrappers, obj.__name__)  # plumbing, not the public API
     assert callable(role_cost_matrix) and callable(update_tracks)
-    assert DEFAULT_ROLE_COST is not None
+    assert not hasattr(wrappers, "DEFAULT_ROLE_COST")
