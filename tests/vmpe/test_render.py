@@ -196,10 +196,14 @@ def test_entity_outside_view_is_not_drawn(task: str) -> None:
     expected[[0, last]] = False
     np.testing.assert_array_equal(objects["visible"], expected)
     role = core.spec.roles[last]
-    drawn = colour_mask(obs["agent_0"], palette[role]).sum()
-    same_role = sum(r == role for r in core.spec.roles) - 1
-    if same_role == 0:
-        assert drawn == 0
+    # Every pixel of the role's colour belongs to a disc of another, visible, entity of it.
+    ys, xs = np.nonzero(colour_mask(obs["agent_0"], palette[role]))
+    others = [e for e, r in enumerate(core.spec.roles) if r == role and e != last]
+    inside = np.zeros(xs.size, bool)
+    for e in others:
+        cx, cy = objects["xy"][e]
+        inside |= (xs - cx) ** 2 + (ys - cy) ** 2 <= (core.radius_px[e] + 1.0) ** 2  # cv2 edges
+    assert inside.all()
 
 
 @pytest.mark.parametrize(

@@ -39,4 +39,4 @@ def test_building_blocks_are_importable_from_their_modules() -> None:
         assert callable(obj)
         assert not hasattr(wrappers, obj.__name__)  # plumbing, not the public API
     assert callable(role_cost_matrix) and callable(update_tracks)
-    assert not hasattr(wrappers, "DEFAULT_ROLE_COST")
+    assert DEFAULT_ROLE_COST > 0 and not hasattr(wrappers, "DEFAULT_ROLE_COST")
