@@ -255,8 +255,8 @@ class VmpeParallelEnv(ParallelEnv):
         return observations, infos
 
     def _current_image(self) -> np.ndarray:
-        # Rendered at most once per step and shared by every agent; a new array each step, so
-        # frames a user keeps are never overwritten.
+        # Rendered at most once per step (agents, render() and state() get copies); a new
+        # array each step, so frames a user keeps are never overwritten.
         if self._image is None:
             self._image = self.core.render()[0]
         return self._image
