@@ -7,6 +7,7 @@ representation: the comparison is never tuned unevenly.
 from __future__ import annotations
 
 import dataclasses
+import os
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -41,6 +42,12 @@ REPRS: tuple[str, ...] = tuple(dict.fromkeys(rep for rep, _ in PAIRS))
 
 ARCHS: tuple[str, ...] = tuple(dict.fromkeys(arch for _, arch in PAIRS))
 """The architectures, in the order of :data:`PAIRS`."""
+
+
+def available_cores() -> int:
+    """The CPU cores this process may run on."""
+    return len(os.sched_getaffinity(0))
+
 
 DEVICES = ("auto", "cpu", "cuda")
 """Where torch trains and evaluates: ``auto`` is a GPU where torch sees one, else the CPU."""

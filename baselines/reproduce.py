@@ -23,7 +23,6 @@ import concurrent.futures as cf
 import dataclasses
 import json
 import multiprocessing
-import os
 import sys
 import time
 from dataclasses import dataclass, field
@@ -40,6 +39,7 @@ from baselines.config import (
     TASKS,
     PPOConfig,
     TrainArgs,
+    available_cores,
     from_dict,
     to_dict,
 )
@@ -223,7 +223,7 @@ def reproduce(
     """
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
-    threads = max(1, len(os.sched_getaffinity(0)) // jobs)
+    threads = max(1, available_cores() // jobs)
     runs = [dataclasses.replace(args, device=device, threads=threads) for args in plan(tier, out)]
     results: list[dict[str, Any]] = []
     todo = []
@@ -321,7 +321,7 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
     serial = float(np.nansum(hours))
     missing = int(np.isnan(hours).sum())
     # Parallel runs share the cores: at best they gain min(jobs, cores) over one at a time.
-    shared = serial / min(jobs, len(os.sched_getaffinity(0)))
+    shared = serial / min(jobs, available_cores())
     print(
         f"estimated wall time: {serial:.1f} h one run at a time; with --jobs {jobs}, about "
         f"{shared:.1f} h if the runs share the cores perfectly (evaluation is counted at the "

@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -47,6 +46,7 @@ from baselines.config import (
     TASKS,
     PPOConfig,
     TrainArgs,
+    available_cores,
     check_args,
     from_dict,
     to_dict,
@@ -169,13 +169,16 @@ class UpdateThreads(BaseCallback):
     def _on_rollout_end(self) -> None:
         torch.set_num_threads(self.threads)
 
+    def _on_training_end(self) -> None:
+        torch.set_num_threads(1)  # the final evaluation is rollout work too
+
     def _on_step(self) -> bool:
         return True
 
 
 def update_threads(args: TrainArgs) -> int:
     """The run's update threads: ``args.threads``, or every core this process may use."""
-    return args.threads or len(os.sched_getaffinity(0))
+    return args.threads or available_cores()
 
 
 def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: str) -> dict:
