@@ -27,20 +27,8 @@ import sys
 import time
 from pathlib import Path
 
-PAIRS = (
-    ("pixels", "cnn"),
-    ("segmentation", "cnn"),
-    ("tracklets", "mlp"),
-    ("tracklets", "gcn"),
-    ("state", "mlp"),
-)
-NAMES = {
-    ("pixels", "cnn"): "None+CNN",
-    ("segmentation", "cnn"): "Segmentation+CNN",
-    ("tracklets", "mlp"): "Tracklets+MLP",
-    ("tracklets", "gcn"): "Tracklets+GCN",
-    ("state", "mlp"): "State+MLP",
-}
+from baselines.config import PAIRS  # (representation, arch) -> the paper's row name
+
 PEERS = ("sb3-mlp-mpe2", "sb3-cnn-vmpe")
 ARENAS, N_STEPS, MINIBATCHES, EPOCHS = 8, 100, 4, 4
 
@@ -176,7 +164,7 @@ def main() -> None:
             ]
         rss = max(memory[(label, str(r))] for r in roots)
         pair = label.split(" ")[0]
-        name = NAMES.get(tuple(pair.split("+")), pair)  # type: ignore[arg-type]
+        name = PAIRS.get(tuple(pair.split("+")), pair)  # type: ignore[arg-type]
         print(f"| {name} {label.split(' ')[1]} | " + " | ".join(cells) + f" | {rss:.0f} |")
     for label, _ in peers:
         print(f"| peer {label} | {median[(label, 'peer')]:,.0f} | {memory[(label, 'peer')]:.0f} |")

@@ -82,3 +82,20 @@ def test_entity_speed_benchmark_prints_every_task() -> None:
     ]
     speeds = [float(cell.removesuffix(" px")) for r in rows for cell in r[1:]]
     assert all(0.0 < v < 16.0 for v in speeds), rows  # under the tracker's default gate
+
+
+def test_training_benchmark_prints_its_table() -> None:
+    rows = table_rows(
+        run_script(
+            "benchmarks/training.py",
+            "--repeats",
+            "1",
+            "--agent-steps",
+            "600",
+            "--reprs",
+            "state+mlp",
+            "--no-peers",
+        )
+    )
+    assert [r[0] for r in rows] == ["State+MLP N=3"]
+    assert float(rows[0][1].replace(",", "")) > 0 and float(rows[0][2]) > 0  # rate, RSS
