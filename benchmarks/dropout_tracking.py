@@ -22,7 +22,7 @@ import argparse
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from vmpe import cooperative_navigation_v0
+from vmpe import cooperative_navigation_v1
 from wrappers import SemanticTrackletWrapper
 
 RATES = (0.0, 0.1, 0.2, 0.4)
@@ -30,7 +30,7 @@ RATES = (0.0, 0.1, 0.2, 0.4)
 
 def measure(rate: float, episodes: int, agents: int) -> dict[str, float]:
     """Track-to-truth distances over ``episodes`` random-action episodes at drop ``rate``."""
-    env = SemanticTrackletWrapper(cooperative_navigation_v0.parallel_env(N=agents), drop_rate=rate)
+    env = SemanticTrackletWrapper(cooperative_navigation_v1.parallel_env(N=agents), drop_rate=rate)
     names = env.roles
     rng = np.random.default_rng(0)
     seen, agent_err, landmark_err, swaps, landmark_frames = [], [], [], 0, 0

@@ -32,9 +32,9 @@ import tracklets  # the tracklet pipeline benchmark beside this file
 IMAGE_SIZE = 84
 VECTOR_SIZES = (1, 16, 64, 256)
 TASKS = {
-    "navigation": "cooperative_navigation_v0",
-    "prey_predator": "prey_predator_v0",
-    "push": "cooperative_push_v0",
+    "navigation": "cooperative_navigation_v1",
+    "prey_predator": "prey_predator_v1",
+    "push": "cooperative_push_v1",
 }
 
 
@@ -131,7 +131,7 @@ def vmpe_vector_rates(budget: Budget) -> dict[int, float]:
     """Vector env env-steps/s with pixels (navigation N=3); one frame per env-step."""
     rates = {}
     for num_envs in VECTOR_SIZES:
-        venv = vmpe.vector_env("cooperative_navigation_v0", num_envs, image_size=IMAGE_SIZE)
+        venv = vmpe.vector_env("cooperative_navigation_v1", num_envs, image_size=IMAGE_SIZE)
         venv.seed(0)
         venv.reset()
         rng = np.random.default_rng(0)
@@ -150,7 +150,7 @@ def vmpe_vector_rates(budget: Budget) -> dict[int, float]:
 
 def memory_probe() -> None:
     """Print the peak resident memory (MiB) of a process that runs 256 envs for 100 steps."""
-    venv = vmpe.vector_env("cooperative_navigation_v0", 256, image_size=IMAGE_SIZE)
+    venv = vmpe.vector_env("cooperative_navigation_v1", 256, image_size=IMAGE_SIZE)
     venv.reset()
     actions = np.zeros(venv.num_envs, dtype=np.int64)
     for _ in range(100):

@@ -1,7 +1,7 @@
 """Throughput of the semantic-tracklet pipeline (detect + track + graph) and of wrapped envs.
 
 Run: ``python benchmarks/tracklets.py [--repeats 7] [--frames 250]``. Frames are recorded once
-from ``cooperative_navigation_v0`` (N = 6, 84 x 84, random actions), then each stage is timed
+from ``cooperative_navigation_v1`` (N = 6, 84 x 84, random actions), then each stage is timed
 over all of them, ``--repeats`` times; the figures printed are medians over the repeats of the
 mean cost per frame. Pin to one core for the one-core figure: ``taskset -c 0 python ...``.
 """
@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from vmpe import cooperative_navigation_v0, cooperative_push_v0, prey_predator_v0
+from vmpe import cooperative_navigation_v1, cooperative_push_v1, prey_predator_v1
 from wrappers import ColorDetector, SemanticTrackletWrapper, Tracker
 from wrappers.ego import EgoResolver
 from wrappers.graph import TrackletGraphs
@@ -23,7 +23,7 @@ from wrappers.graph import TrackletGraphs
 
 def record(n_frames: int, seed: int = 0) -> tuple[object, list[np.ndarray]]:
     """Frames of random-action navigation episodes (N = 6)."""
-    env = cooperative_navigation_v0.parallel_env(N=6)
+    env = cooperative_navigation_v1.parallel_env(N=6)
     rng = np.random.default_rng(seed)
     frames: list[np.ndarray] = []
     episode = 0
@@ -142,7 +142,7 @@ def main() -> None:
             f"  graph (6 agents) {costs['graph']:5.1f}  total {costs['total']:6.1f}"
             f"  (best repeat: total {best['total']:6.1f})"
         )
-    for module in (cooperative_navigation_v0, prey_predator_v0, cooperative_push_v0):
+    for module in (cooperative_navigation_v1, prey_predator_v1, cooperative_push_v1):
         name = module.__name__.split(".")[-1]
 
         def raw(module: object = module) -> object:

@@ -74,7 +74,7 @@ def child_peer(peer: str, agent_steps: int) -> dict:
     else:
         import vmpe
 
-        venv = vmpe.vector_env("cooperative_navigation_v0", ARENAS, N=3)
+        venv = vmpe.vector_env("cooperative_navigation_v1", ARENAS, N=3)
         policy = "CnnPolicy"
     batch = venv.num_envs * N_STEPS // MINIBATCHES
     # No seed: SuperSuit's SB3 adapter has no seed() for SB3 to call (speed needs none).

@@ -3,7 +3,7 @@
     python benchmarks/wrapped_ab.py OLD_ROOT NEW_ROOT [--rounds 4] [--windows 12]
 
 Each round runs one fresh process per root (``PYTHONPATH`` set to that root, old first). A
-process steps ``SemanticTrackletWrapper(cooperative_navigation_v0.parallel_env(N=6))`` and the
+process steps ``SemanticTrackletWrapper(cooperative_navigation_v1.parallel_env(N=6))`` and the
 plain env in alternating windows of 1,000 pre-drawn random-action steps, and prints the median
 and the fastest window in microseconds per step. On a shared machine whose speed changes from
 second to second, the fastest window is the steadier figure of the code's own cost.
@@ -29,8 +29,8 @@ def measure(windows: int) -> dict[str, tuple[float, float]]:
     from wrappers import SemanticTrackletWrapper
 
     envs = {
-        "wrapped": SemanticTrackletWrapper(vmpe.cooperative_navigation_v0.parallel_env(N=6)),
-        "plain": vmpe.cooperative_navigation_v0.parallel_env(N=6),
+        "wrapped": SemanticTrackletWrapper(vmpe.cooperative_navigation_v1.parallel_env(N=6)),
+        "plain": vmpe.cooperative_navigation_v1.parallel_env(N=6),
     }
     rng = np.random.default_rng(0)
     agents = envs["plain"].possible_agents

@@ -17,8 +17,8 @@ import argparse
 import numpy as np
 
 from baselines.evaluation import paper_reward
-from vmpe import cooperative_push_v0
-from vmpe.cooperative_push_v0 import BALL_RADIUS
+from vmpe import cooperative_push_v1
+from vmpe.cooperative_push_v1 import BALL_RADIUS
 from vmpe.physics import DISCRETE_DIRECTIONS
 
 
@@ -48,7 +48,7 @@ def pusher_actions(pos: np.ndarray, n: int, agent_radius: float) -> list[int]:
 
 def play(policy: str, episodes: int, agents: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Paper-convention episode rewards and the ball's start and end distances to the target."""
-    env = cooperative_push_v0.parallel_env(N=agents)
+    env = cooperative_push_v1.parallel_env(N=agents)
     core = env.unwrapped.core
     radius = core.scenario.agent_radius
     rng = np.random.default_rng(0)
@@ -75,7 +75,7 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--agents", type=int, default=3)
     args = parser.parse_args()
-    print(f"cooperative_push_v0 N={args.agents}, {args.episodes} episodes (seeds 0..)")
+    print(f"cooperative_push_v1 N={args.agents}, {args.episodes} episodes (seeds 0..)")
     print("| policy | episode reward (paper convention) | ball to target: start -> end |")
     print("|---|---:|---:|")
     for policy in ("scripted", "random"):

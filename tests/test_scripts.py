@@ -76,9 +76,9 @@ def test_a_scripted_pusher_beats_random_on_push() -> None:
 def test_entity_speed_benchmark_prints_every_task() -> None:
     rows = table_rows(run_script("benchmarks/entity_speed.py", "--episodes", "2"))
     assert [r[0] for r in rows] == [
-        "cooperative_navigation_v0",
-        "prey_predator_v0",
-        "cooperative_push_v0",
+        "cooperative_navigation_v1",
+        "prey_predator_v1",
+        "cooperative_push_v1",
     ]
     speeds = [float(cell.removesuffix(" px")) for r in rows for cell in r[1:]]
     assert all(0.0 < v < 16.0 for v in speeds), rows  # under the tracker's default gate

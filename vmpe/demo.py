@@ -52,7 +52,7 @@ def main(argv: list[str] | None = None) -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     for task in vmpe.TASKS:
         for n in args.agents:
-            if task == "prey_predator_v0" and n % 3:
+            if task == "prey_predator_v1" and n % 3:
                 continue
             frames, team_return = rollout(task, n, args.seed, args.image_size)
             big = [upscale(f, args.scale) for f in frames]

@@ -20,7 +20,7 @@ from vmpe.registration import TASKS
 
 
 def task_module(task: Any) -> Any:
-    """A task module from its name (``"cooperative_navigation_v0"``) or the module itself."""
+    """A task module from its name (``"cooperative_navigation_v1"``) or the module itself."""
     if isinstance(task, str):
         if task not in TASKS:
             raise ValueError(f"unknown vmpe task {task!r}; tasks are {TASKS}")
@@ -34,7 +34,7 @@ class CentralisedEnv(gym.Env):
     """A vmpe task as a single-agent ``gymnasium.Env`` controlling the whole team.
 
     Args:
-        task: a task module's name, e.g. ``"cooperative_navigation_v0"``.
+        task: a task module's name, e.g. ``"cooperative_navigation_v1"``.
         **kwargs: the task's arguments (``N``, ``max_cycles``, ``image_size``, ...).
     """
 

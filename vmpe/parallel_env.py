@@ -31,10 +31,15 @@ def check_common_args(
     who: str, max_cycles: Any, obs_type: Any, render_mode: Any, continuous_actions: Any
 ) -> None:
     """Raise ``ValueError`` for arguments every facade shares, naming what is allowed."""
-    if isinstance(max_cycles, bool) or not isinstance(max_cycles, (int, np.integer)):
-        raise ValueError(f"{who}: max_cycles must be a positive int, got {max_cycles!r}")
-    if max_cycles < 1:
-        raise ValueError(f"{who}: max_cycles must be a positive int, got {max_cycles!r}")
+    if max_cycles is not None and (
+        isinstance(max_cycles, bool)
+        or not isinstance(max_cycles, (int, np.integer))
+        or max_cycles < 1
+    ):
+        raise ValueError(
+            f"{who}: max_cycles must be a positive int or None (the task's episode length), "
+            f"got {max_cycles!r}"
+        )
     if obs_type not in OBS_TYPES:
         raise ValueError(f"{who}: obs_type must be one of {OBS_TYPES}, got {obs_type!r}")
     if render_mode is not None and render_mode not in RENDER_MODES:
@@ -76,7 +81,7 @@ one completely).
 
 | argument | default | meaning |
 |---|---|---|
-| `max_cycles` | 25 | steps per episode |
+| `max_cycles` | `None` | steps per episode; `None`: the task's own length (above) |
 | `continuous_actions` | `False` | `Box(0, 1, (5,))` actions as in MPE |
 | `obs_type` | `"rgb"` | `"rgb"` image, or `"state"`: MPE-style vectors (a reference) |
 | `image_size` | 84 | `int` or `(height, width)`, each >= 32 |
@@ -113,6 +118,7 @@ class VmpeParallelEnv(ParallelEnv):
     Args:
         N: team size (number of learning agents), default 3.
         max_cycles: steps per episode; episodes truncate then (no early termination).
+            ``None`` (default): the task's own length, ``scenario_cls.episode_steps``.
         continuous_actions: ``Box(0, 1, (5,))`` actions instead of ``Discrete(5)``.
         obs_type: ``"rgb"`` (the shared top-down image, default) or ``"state"`` (MPE vectors).
         image_size: ``int`` or ``(height, width)``, each >= 32; default 84.
@@ -132,7 +138,7 @@ class VmpeParallelEnv(ParallelEnv):
         self,
         N: int = 3,
         *,
-        max_cycles: int = 25,
+        max_cycles: int | None = None,
         continuous_actions: bool = False,
         obs_type: str = "rgb",
         image_size: int | tuple[int, int] = 84,
@@ -141,10 +147,9 @@ class VmpeParallelEnv(ParallelEnv):
     ) -> None:
         who = self.metadata["name"]
         check_common_args(who, max_cycles, obs_type, render_mode, continuous_actions)
-        self.core = BatchedCore(
-            make_scenario(who, self.scenario_cls, N, task_kwargs), 1, image_size
-        )
-        self.max_cycles = int(max_cycles)
+        scenario = make_scenario(who, self.scenario_cls, N, task_kwargs)
+        self.core = BatchedCore(scenario, 1, image_size)
+        self.max_cycles = scenario.episode_steps if max_cycles is None else int(max_cycles)
         self.continuous_actions = bool(continuous_actions)
         self.obs_type = obs_type
         self.render_mode = render_mode

@@ -8,9 +8,9 @@ import pettingzoo
 
 TASK_TABLE: tuple[tuple[str, str, str], ...] = (
     # (task module, registry id, short name)
-    ("cooperative_navigation_v0", "vmpe/CooperativeNavigation-v0", "navigation"),
-    ("prey_predator_v0", "vmpe/PreyPredator-v0", "prey_predator"),
-    ("cooperative_push_v0", "vmpe/CooperativePush-v0", "push"),
+    ("cooperative_navigation_v1", "vmpe/CooperativeNavigation-v1", "navigation"),
+    ("prey_predator_v1", "vmpe/PreyPredator-v1", "prey_predator"),
+    ("cooperative_push_v1", "vmpe/CooperativePush-v1", "push"),
 )
 """Every task once: its module in ``vmpe``, its id in both registries, and its short name (the
 ``--task`` of ``baselines``). Every other list of tasks is derived from it."""

@@ -52,7 +52,7 @@ class VmpeVecEnv(VecEnv):
         num_envs: int,
         *,
         N: int = 3,
-        max_cycles: int = 25,
+        max_cycles: int | None = None,
         continuous_actions: bool = False,
         obs_type: str = "rgb",
         image_size: int | tuple[int, int] = 84,
@@ -72,7 +72,7 @@ class VmpeVecEnv(VecEnv):
         self.num_arenas = int(num_envs)
         self.num_agents = self.core.num_agents
         self.possible_agents = list(self.core.agent_names)
-        self.max_cycles = int(max_cycles)
+        self.max_cycles = scenario.episode_steps if max_cycles is None else int(max_cycles)
         self.continuous_actions = bool(continuous_actions)
         self.obs_type = obs_type
         self.render_mode = render_mode
@@ -217,7 +217,7 @@ class VmpeVecEnv(VecEnv):
 def vector_env(task: Any, num_envs: int, **task_kwargs: Any) -> VmpeVecEnv:
     """A stable-baselines3 ``VecEnv`` of ``num_envs`` envs of ``task``, one slot per (env, agent).
 
-    ``task`` is a task module's name (e.g. ``"cooperative_navigation_v0"``) or the module;
+    ``task`` is a task module's name (e.g. ``"cooperative_navigation_v1"``) or the module;
     ``task_kwargs`` are the single env's arguments (``N``, ``image_size``, ...). See
     :class:`VmpeVecEnv`.
     """

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import abc
+import math
 from collections.abc import Sequence
 from typing import Any, ClassVar
 
@@ -61,6 +62,54 @@ def build_spec(num_agents: int, groups: Sequence[tuple[str, int, dict[str, Any]]
     )
 
 
+def poisson_disc(
+    rng: np.random.Generator, width: float, height: float, r: float, k: int = 5
+) -> np.ndarray:
+    """Bridson's Poisson-disc sampling of ``[0, width) x [0, height)``: ``(n, 2)`` points, every
+    two more than ``r`` apart.
+
+    The variant of the ``bridson`` package that PIC's navigation scenarios use: the first point
+    uniform; each point taken from the active list at random tries ``k`` candidates, uniform by
+    area in the annulus ``[r, 2r]`` around it, keeps those inside the box and more than ``r``
+    from every point so far, and leaves the list.
+    """
+    # A grid of cells of side r / sqrt(2) holds at most one point each, so a candidate is
+    # checked against the 5 x 5 cells around its own (plain floats: the lists are tiny).
+    cell = r / math.sqrt(2)
+    cols, rows = math.ceil(width / cell), math.ceil(height / cell)
+    grid: list[tuple[float, float] | None] = [None] * (cols * rows)
+    r2 = r * r
+
+    def place(x: float, y: float) -> None:
+        grid[int(x / cell) + int(y / cell) * cols] = (x, y)
+
+    def fits(x: float, y: float) -> bool:
+        gx, gy = int(x / cell), int(y / cell)
+        for cy in range(max(gy - 2, 0), min(gy + 3, rows)):
+            for cx in range(max(gx - 2, 0), min(gx + 3, cols)):
+                p = grid[cx + cy * cols]
+                if p is not None and (p[0] - x) ** 2 + (p[1] - y) ** 2 <= r2:
+                    return False
+        return True
+
+    first = rng.random(2)
+    active = [(float(first[0]) * width, float(first[1]) * height)]
+    place(*active[0])
+    while active:
+        draws = rng.random(2 * k + 1).tolist()
+        i = int(draws[0] * len(active))
+        qx, qy = active[i]
+        active[i] = active[-1]
+        active.pop()
+        for a, u in zip(draws[1 : k + 1], draws[k + 1 :], strict=True):
+            d = r * math.sqrt(3.0 * u + 1.0)
+            x, y = qx + d * math.cos(2 * math.pi * a), qy + d * math.sin(2 * math.pi * a)
+            if 0 <= x < width and 0 <= y < height and fits(x, y):
+                active.append((x, y))
+                place(x, y)
+    return np.array([p for p in grid if p is not None], dtype=np.float64).reshape(-1, 2)
+
+
 def count_pairs(touching: np.ndarray) -> np.ndarray:
     """Unordered touching pairs in a symmetric ``(B, n, n)`` boolean matrix, zero diagonal."""
     return touching.sum(axis=(1, 2)) // 2
@@ -72,6 +121,8 @@ class Scenario(abc.ABC):
     name: ClassVar[str]
     roles: ClassVar[tuple[str, ...]]
     """The non-agent roles, in palette order."""
+    episode_steps: ClassVar[int] = 25
+    """The episode length of the task (the facades' ``max_cycles=None``)."""
 
     spec: EntitySpec
     view_half_extent: float

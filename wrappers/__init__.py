@@ -6,7 +6,7 @@ This package never imports ``vmpe``: an env tells the wrappers what they need th
 Pipeline (Liu et al., IROS 2021, section IV.A): ``image -> detector -> Detections -> Tracker ->
 TrackState -> TrackletGraphs -> per-agent K-nearest graph``. Typical use::
 
-    import vmpe.cooperative_navigation_v0 as nav
+    import vmpe.cooperative_navigation_v1 as nav
     from wrappers import ColorDetector, SegmentationWrapper, SemanticTrackletWrapper
 
     env = nav.parallel_env(N=6)

@@ -28,9 +28,9 @@ def test_importing_the_config_loads_no_torch_sb3_or_supersuit() -> None:
 
 def test_tables_are_derived_from_one_source() -> None:
     assert TASKS == {
-        "navigation": "cooperative_navigation_v0",
-        "prey_predator": "prey_predator_v0",
-        "push": "cooperative_push_v0",
+        "navigation": "cooperative_navigation_v1",
+        "prey_predator": "prey_predator_v1",
+        "push": "cooperative_push_v1",
     }
     assert tuple(TASKS.values()) == vmpe.TASKS
     assert REPRS == ("pixels", "segmentation", "tracklets", "state")

@@ -40,7 +40,7 @@ def _slot(obs, k):
 
 
 def test_pixel_identity_channel_is_the_agents_body() -> None:
-    base = vmpe.vector_env("cooperative_navigation_v0", 2, N=3)
+    base = vmpe.vector_env("cooperative_navigation_v1", 2, N=3)
     venv = PixelsVecEnv(base)
     venv.seed(3)
     obs = venv.reset()
@@ -54,7 +54,7 @@ def test_pixel_identity_channel_is_the_agents_body() -> None:
 
 
 def test_segmentation_channels_and_terminal_frames() -> None:
-    base = vmpe.vector_env("prey_predator_v0", 2, N=3)
+    base = vmpe.vector_env("prey_predator_v1", 2, N=3)
     venv = SegmentationVecEnv(base)
     assert venv.others == ("prey", "obstacle")
     venv.seed(0)
@@ -74,7 +74,7 @@ def test_segmentation_channels_and_terminal_frames() -> None:
 
 
 @pytest.mark.parametrize(("drop_rate", "unseen"), [(0.0, "keep"), (0.3, "keep"), (0.3, "blank")])
-@pytest.mark.parametrize("task", ["cooperative_navigation_v0", "cooperative_push_v0"])
+@pytest.mark.parametrize("task", ["cooperative_navigation_v1", "cooperative_push_v1"])
 def test_tracklets_equal_the_pettingzoo_wrapper(task: str, drop_rate: float, unseen: str) -> None:
     arenas, seed = 2, 5
     venv = TrackletVecEnv(vmpe.vector_env(task, arenas, N=3), drop_rate=drop_rate, unseen=unseen)

@@ -176,10 +176,10 @@ def test_bad_arguments(task: str, kwargs: dict[str, Any], allowed: str) -> None:
 @pytest.mark.parametrize("policy", ["smart", "", None, "Escape"])
 def test_bad_prey_policy(policy: Any) -> None:
     with pytest.raises(ValueError, match="'escape'"):
-        make("prey_predator_v0", prey_policy=policy)
+        make("prey_predator_v1", prey_policy=policy)
 
 
-@pytest.mark.parametrize("task", ["cooperative_navigation_v0", "cooperative_push_v0"])
+@pytest.mark.parametrize("task", ["cooperative_navigation_v1", "cooperative_push_v1"])
 def test_prey_policy_is_only_for_prey_predator(task: str) -> None:
     with pytest.raises(TypeError, match="prey_policy"):
         make(task, prey_policy="random")

@@ -17,10 +17,10 @@ def scenario_of(task: str, **kwargs: object) -> object:
 @pytest.mark.parametrize(
     ("task", "kwargs"),
     [
-        ("cooperative_navigation_v0", {"N": 3}),
-        ("prey_predator_v0", {"N": 6}),
-        ("prey_predator_v0", {"N": 3, "prey_policy": "random"}),
-        ("cooperative_push_v0", {"N": 4}),
+        ("cooperative_navigation_v1", {"N": 3}),
+        ("prey_predator_v1", {"N": 6}),
+        ("prey_predator_v1", {"N": 3, "prey_policy": "random"}),
+        ("cooperative_push_v1", {"N": 4}),
     ],
 )
 def test_batch_equals_single_envs(task: str, kwargs: dict) -> None:
@@ -88,7 +88,7 @@ def test_parse_image_size(size: object, shape: tuple[int, int]) -> None:
 
 
 def test_render_follows_positions_written_by_hand() -> None:
-    env = make("cooperative_navigation_v0")
+    env = make("cooperative_navigation_v1")
     env.reset(seed=0)
     core = env.unwrapped.core
     core.render()  # fills the cache
@@ -105,7 +105,7 @@ def test_render_follows_positions_written_by_hand() -> None:
 
 
 def test_label_ids_stay_distinct_for_big_teams() -> None:
-    env = make("cooperative_navigation_v0", N=255)
+    env = make("cooperative_navigation_v1", N=255)
     env.reset(seed=0)
     pos = np.zeros((510, 2))
     pos[:255, 0] = np.linspace(-3, 3, 255)  # agents on a row (they overlap: no matter)

@@ -16,7 +16,7 @@ def test_demo_writes_a_gif_and_png_per_task(tmp_path: Path) -> None:
         capture_output=True,
         timeout=120,
     )
-    for task in ("cooperative_navigation_v0", "prey_predator_v0", "cooperative_push_v0"):
+    for task in ("cooperative_navigation_v1", "prey_predator_v1", "cooperative_push_v1"):
         frames = iio.imread(tmp_path / f"{task}_N3.gif")
-        assert frames.shape[0] == 26 and frames.shape[1:3] == (168, 168)
+        assert frames.shape[0] == (51 if "push" in task else 26) and frames.shape[1:3] == (168, 168)
         assert iio.imread(tmp_path / f"{task}_N3.png").shape == (168, 168, 3)

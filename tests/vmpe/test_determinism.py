@@ -27,8 +27,8 @@ CASES = [
     for task in TASKS
     for kwargs in ({"N": 3}, {"N": 6, "continuous_actions": True})
 ] + [
-    pytest.param("prey_predator_v0", {"N": 3, "prey_policy": "random"}, id="prey-random"),
-    pytest.param("prey_predator_v0", {"N": 6, "prey_policy": "escape"}, id="prey-escape-6"),
+    pytest.param("prey_predator_v1", {"N": 3, "prey_policy": "random"}, id="prey-random"),
+    pytest.param("prey_predator_v1", {"N": 6, "prey_policy": "escape"}, id="prey-escape-6"),
 ]
 
 
@@ -84,7 +84,7 @@ def test_unseeded_resets_continue_the_seeded_generator(task: str) -> None:
     """After reset(seed=s), later reset() calls draw from the same generator: reproducible."""
     runs = []
     for _ in range(2):
-        env = make(task, prey_policy="random") if task == "prey_predator_v0" else make(task)
+        env = make(task, prey_policy="random") if task == "prey_predator_v1" else make(task)
         runs.append([episode(env, 9, 0, 10), episode(env, None, 1, 10), episode(env, None, 2, 5)])
     for a, b in zip(*runs, strict=True):
         assert_episodes_equal(a, b)
@@ -101,7 +101,7 @@ def test_unseeded_reset_of_fresh_envs_differ(task: str) -> None:
 def test_prey_noise_comes_from_the_seed() -> None:
     """Same seed and actions, prey included: their scripted moves are seeded too."""
     for policy in ("escape", "random"):
-        envs = [make("prey_predator_v0", prey_policy=policy) for _ in range(3)]
+        envs = [make("prey_predator_v1", prey_policy=policy) for _ in range(3)]
         for env, seed in zip(envs, (4, 4, 5), strict=True):
             env.reset(seed=seed)
             env.unwrapped.core.pos[0] = envs[0].unwrapped.core.pos[0]  # same start for all
@@ -166,7 +166,7 @@ def test_pickle_aec_env(task: str) -> None:
     assert_objects_equal(info["objects"], info_c["objects"])
 
 
-@pytest.mark.parametrize("env_id", ["vmpe/CooperativeNavigation-v0", "vmpe/PreyPredator-v0"])
+@pytest.mark.parametrize("env_id", ["vmpe/CooperativeNavigation-v1", "vmpe/PreyPredator-v1"])
 def test_pickle_gymnasium_view(env_id: str) -> None:
     env = gymnasium.make(env_id)
     env.reset(seed=1)

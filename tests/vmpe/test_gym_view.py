@@ -137,11 +137,11 @@ def test_human_render_headless(env_id: str) -> None:
 def test_make_with_render_mode_is_quiet(render_mode: str) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        env = gymnasium.make("vmpe/CooperativePush-v0", render_mode=render_mode)
+        env = gymnasium.make("vmpe/CooperativePush-v1", render_mode=render_mode)
     env.close()
 
 
-@pytest.mark.parametrize("task", ["cooperative_navigation_v0", "prey_predator_v0"])
+@pytest.mark.parametrize("task", ["cooperative_navigation_v1", "prey_predator_v1"])
 def test_direct_construction(task: str) -> None:
     env = CentralisedEnv(task, N=6)
     obs, _ = env.reset(seed=0)

@@ -61,7 +61,7 @@ def test_aec_env_agents_own_their_observations(task: str) -> None:
 
 
 def test_vector_env_slots_own_their_observations() -> None:
-    venv = vmpe.vector_env("cooperative_navigation_v0", num_envs=2, N=3)
+    venv = vmpe.vector_env("cooperative_navigation_v1", num_envs=2, N=3)
     venv.seed(0)
     obs = venv.reset()
     slot_1 = obs[1].copy()

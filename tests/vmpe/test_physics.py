@@ -83,7 +83,7 @@ def test_one_contact_literal_value() -> None:
 
 def test_contact_in_navigation_env() -> None:
     """Two agents (radius 0.15) overlapping in a real env: the true radii give d_min = 0.3."""
-    env = make("cooperative_navigation_v0")
+    env = make("cooperative_navigation_v1")
     env.reset(seed=0)
     pos = np.array(
         [[0.0, 0.0], [0.0, 0.29], [2.0, 2.0], [-2.0, 2.0], [-2.0, -2.0], [2.0, -2.0]], float
@@ -108,7 +108,7 @@ def test_damping_alone() -> None:
 
 
 def test_damping_in_env() -> None:
-    env = make("cooperative_navigation_v0")
+    env = make("cooperative_navigation_v1")
     env.reset(seed=0)
     pos = np.array([[0, 0], [2, 2], [-2, 2], [1, -2], [-2, -2], [2, -2]], float)
     vel = np.zeros_like(pos)
@@ -140,7 +140,7 @@ def test_integration_order() -> None:
 
 @pytest.mark.parametrize(("entity", "limit"), [(0, 1.0), (3, 1.3)])  # predator, prey
 def test_speed_clip_in_prey_predator(entity: int, limit: float) -> None:
-    env = make("prey_predator_v0")
+    env = make("prey_predator_v1")
     env.reset(seed=0)
     core = env.unwrapped.core
     assert core.spec.roles[entity] == ("agent_0" if entity == 0 else "prey")
@@ -158,7 +158,7 @@ def test_speed_clip_in_prey_predator(entity: int, limit: float) -> None:
 
 
 def test_speed_clip_only_above_the_limit() -> None:
-    env = make("prey_predator_v0")
+    env = make("prey_predator_v1")
     env.reset(seed=0)
     core = env.unwrapped.core
     pos = np.array([[-0.8, -0.8], [0.8, -0.8], [0.8, 0.8], [-0.8, 0.8], [0.0, 0.7], [0.0, -0.7]])
@@ -169,7 +169,7 @@ def test_speed_clip_only_above_the_limit() -> None:
     np.testing.assert_allclose(core.vel[0, 0], [0.9, 0.0], rtol=1e-12, atol=1e-12)
 
 
-@pytest.mark.parametrize("task", ["cooperative_navigation_v0", "cooperative_push_v0"])
+@pytest.mark.parametrize("task", ["cooperative_navigation_v1", "cooperative_push_v1"])
 def test_no_speed_limit_for_agents(task: str) -> None:
     env = make(task)
     env.reset(seed=0)
@@ -194,11 +194,11 @@ def test_non_colliding_pairs_feel_nothing() -> None:
     [
         # agent_0 sits on landmark 0 (no collision between agents and landmarks)
         (
-            "cooperative_navigation_v0",
+            "cooperative_navigation_v1",
             [[0.5, 0.5], [2, 2], [-2, 2], [0.5, 0.5], [-2, -2], [2, -2]],
         ),
         # the ball sits on the target (the target never collides)
-        ("cooperative_push_v0", [[-0.9, -0.9], [0.9, -0.9], [0.9, 0.9], [0.2, 0.1], [0.22, 0.1]]),
+        ("cooperative_push_v1", [[-0.9, -0.9], [0.9, -0.9], [0.9, 0.9], [0.2, 0.1], [0.22, 0.1]]),
     ],
 )
 def test_non_colliding_pairs_in_env(task: str, pos: list[list[float]]) -> None:
@@ -213,7 +213,7 @@ def test_non_colliding_pairs_in_env(task: str, pos: list[list[float]]) -> None:
 
 def test_immovable_obstacle() -> None:
     """A predator driven into an obstacle is pushed back; the obstacle stays where it is."""
-    env = make("prey_predator_v0")
+    env = make("prey_predator_v1")
     env.reset(seed=0)
     core = env.unwrapped.core
     assert core.spec.roles[4:] == ("obstacle", "obstacle")
@@ -230,13 +230,13 @@ def test_immovable_obstacle() -> None:
     assert core.pos[0, 0, 0] < 0.3 - 0.2
 
 
-@pytest.mark.parametrize("task", ["cooperative_navigation_v0", "prey_predator_v0"])
+@pytest.mark.parametrize("task", ["cooperative_navigation_v1", "prey_predator_v1"])
 def test_fixed_entities_never_move(task: str) -> None:
     env = make(task, N=6, max_cycles=30)
     env.reset(seed=3)
     core = env.unwrapped.core
     fixed = ~core.spec.movable
-    assert fixed.sum() == (6 if task == "cooperative_navigation_v0" else 3)
+    assert fixed.sum() == (6 if task == "cooperative_navigation_v1" else 3)
     start = core.pos[0, fixed].copy()
     rng = np.random.default_rng(0)
     while env.agents:
@@ -245,7 +245,7 @@ def test_fixed_entities_never_move(task: str) -> None:
 
 
 def test_push_target_never_moves_and_ball_is_pushed() -> None:
-    env = make("cooperative_push_v0")
+    env = make("cooperative_push_v1")
     env.reset(seed=0)
     core = env.unwrapped.core
     # agent_0 just left of the ball, pushing right; target far away.
@@ -269,7 +269,7 @@ def test_discrete_to_force(action: int) -> None:
 
 @pytest.mark.parametrize(
     ("task", "accel"),
-    [("cooperative_navigation_v0", 5.0), ("prey_predator_v0", 3.0), ("cooperative_push_v0", 5.0)],
+    [("cooperative_navigation_v1", 5.0), ("prey_predator_v1", 3.0), ("cooperative_push_v1", 5.0)],
 )
 @pytest.mark.parametrize("action", sorted(DIRECTIONS))
 def test_discrete_action_in_env(task: str, accel: float, action: int) -> None:
@@ -297,7 +297,7 @@ def test_continuous_to_force() -> None:
 
 @pytest.mark.parametrize(
     ("task", "accel"),
-    [("cooperative_navigation_v0", 5.0), ("prey_predator_v0", 3.0), ("cooperative_push_v0", 5.0)],
+    [("cooperative_navigation_v1", 5.0), ("prey_predator_v1", 3.0), ("cooperative_push_v1", 5.0)],
 )
 def test_continuous_action_in_env(task: str, accel: float) -> None:
     env = make(task, continuous_actions=True)
@@ -316,7 +316,7 @@ def test_continuous_action_in_env(task: str, accel: float) -> None:
 def test_discrete_and_continuous_agree() -> None:
     """A one-hot continuous action moves an agent exactly like the discrete one."""
     for action in range(1, 5):
-        envs = [make("cooperative_navigation_v0", continuous_actions=c) for c in (False, True)]
+        envs = [make("cooperative_navigation_v1", continuous_actions=c) for c in (False, True)]
         for env in envs:
             env.reset(seed=4)
         one_hot = np.eye(5, dtype=np.float32)[action]

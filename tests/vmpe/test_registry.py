@@ -58,11 +58,11 @@ def test_pettingzoo_make_aec(env_id: str) -> None:
 
 
 def test_pettingzoo_make_prey_predator_six() -> None:
-    env = pettingzoo.make("parallel", "vmpe/PreyPredator-v0", N=6)
+    env = pettingzoo.make("parallel", "vmpe/PreyPredator-v1", N=6)
     env.reset(seed=0)
     roles = env.unwrapped.core.spec.roles
     assert (roles.count("prey"), roles.count("obstacle")) == (2, 3)
-    aec = pettingzoo.make("aec", "vmpe/PreyPredator-v0", N=6)
+    aec = pettingzoo.make("aec", "vmpe/PreyPredator-v1", N=6)
     aec.reset(seed=0)
     assert aec.num_agents == 6
 
@@ -87,8 +87,8 @@ def test_gymnasium_make_without_prior_import(tmp_path: Path) -> None:
         import sys
         import gymnasium
         assert "vmpe" not in sys.modules
-        for env_id in ("vmpe/CooperativeNavigation-v0", "vmpe/PreyPredator-v0",
-                       "vmpe/CooperativePush-v0"):
+        for env_id in ("vmpe/CooperativeNavigation-v1", "vmpe/PreyPredator-v1",
+                       "vmpe/CooperativePush-v1"):
             env = gymnasium.make("vmpe:" + env_id)
             obs, _ = env.reset(seed=0)
             assert obs.shape == (84, 84, 3), obs.shape

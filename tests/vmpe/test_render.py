@@ -50,7 +50,7 @@ def test_image_size(task: str, size: int | tuple[int, int]) -> None:
 @pytest.mark.parametrize("size", [31, 0, -84, (31, 84), (84, 31), (16, 16), (84,), "84", 84.0])
 def test_bad_image_size(size: object) -> None:
     with pytest.raises(ValueError, match=">= 32"):
-        make("cooperative_navigation_v0", image_size=size)
+        make("cooperative_navigation_v1", image_size=size)
 
 
 @pytest.mark.parametrize(("task", "n"), TASK_N)
@@ -80,7 +80,7 @@ def test_pixels_are_background_or_palette(task: str, n: int) -> None:
 
 @pytest.mark.parametrize(
     ("task", "n"),
-    [(t, n) for t in TASKS for n in (1, 3, 6, 9) if t != "prey_predator_v0" or n % 3 == 0],
+    [(t, n) for t in TASKS for n in (1, 3, 6, 9) if t != "prey_predator_v1" or n % 3 == 0],
 )
 def test_palette(task: str, n: int) -> None:
     env = make(task, N=n)
@@ -209,11 +209,11 @@ def test_entity_outside_view_is_not_drawn(task: str) -> None:
 @pytest.mark.parametrize(
     ("task", "big", "small"),
     [
-        ("cooperative_navigation_v0", 0, 3),  # landmark (0.05) on agent_0 (0.15)
-        ("prey_predator_v0", 4, 3),  # prey (0.05) on an obstacle (0.2)
-        ("prey_predator_v0", 4, 0),  # predator (0.075) on an obstacle
-        ("cooperative_push_v0", 3, 4),  # target (0.05) on the ball (0.1)
-        ("cooperative_push_v0", 3, 0),  # agent (0.06) on the ball
+        ("cooperative_navigation_v1", 0, 3),  # landmark (0.05) on agent_0 (0.15)
+        ("prey_predator_v1", 4, 3),  # prey (0.05) on an obstacle (0.2)
+        ("prey_predator_v1", 4, 0),  # predator (0.075) on an obstacle
+        ("cooperative_push_v1", 3, 4),  # target (0.05) on the ball (0.1)
+        ("cooperative_push_v1", 3, 0),  # agent (0.06) on the ball
     ],
 )
 @pytest.mark.parametrize("image_size", [84, 256])
@@ -253,7 +253,7 @@ def test_drawn_sizes_keep_the_physical_order(task: str, n: int, size: int) -> No
 
 @pytest.mark.parametrize("n", [3, 6])
 def test_agent_on_its_landmark_stays_visible(n: int) -> None:
-    env = make("cooperative_navigation_v0", N=n)
+    env = make("cooperative_navigation_v1", N=n)
     env.reset(seed=0)
     pos = spread_positions(env)
     pos[n] = pos[0]  # the goal state: agent_0 exactly on landmark 0
@@ -307,7 +307,7 @@ def test_kept_frames_are_not_overwritten(task: str) -> None:
 
 
 def test_render_mode_none_returns_none() -> None:
-    env = make("cooperative_navigation_v0")
+    env = make("cooperative_navigation_v1")
     env.reset(seed=0)
     assert env.render() is None
 
@@ -331,7 +331,7 @@ def test_human_mode_headless(task: str) -> None:
 
 
 def test_human_mode_rectangular_window() -> None:
-    env = make("cooperative_push_v0", render_mode="human", image_size=(64, 96))
+    env = make("cooperative_push_v1", render_mode="human", image_size=(64, 96))
     env.reset(seed=0)
     assert pygame.display.get_surface().get_size() == (512, 341)
     env.close()

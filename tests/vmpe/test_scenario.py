@@ -15,40 +15,40 @@ INF = math.inf
 
 # role -> (count, radius, mass, accel, max speed, movable, collides), per task and N.
 TABLE: dict[tuple[str, int], dict[str, tuple[int, float, float, float, float, bool, bool]]] = {
-    ("cooperative_navigation_v0", 3): {
+    ("cooperative_navigation_v1", 3): {
         "agent": (3, 0.15, 1, 5, INF, True, True),
         "landmark": (3, 0.05, 1, 5, INF, False, False),
     },
-    ("cooperative_navigation_v0", 6): {
+    ("cooperative_navigation_v1", 6): {
         "agent": (6, 0.15, 1, 5, INF, True, True),
         "landmark": (6, 0.05, 1, 5, INF, False, False),
     },
-    ("prey_predator_v0", 3): {
+    ("prey_predator_v1", 3): {
         "agent": (3, 0.075, 1, 3.0, 1.0, True, True),
         "prey": (1, 0.05, 1, 4.0, 1.3, True, True),
         "obstacle": (2, 0.2, 1, 5, INF, False, True),
     },
-    ("prey_predator_v0", 6): {
+    ("prey_predator_v1", 6): {
         "agent": (6, 0.075, 1, 3.0, 1.0, True, True),
         "prey": (2, 0.05, 1, 4.0, 1.3, True, True),
         "obstacle": (3, 0.2, 1, 5, INF, False, True),
     },
-    ("cooperative_push_v0", 3): {
+    ("cooperative_push_v1", 3): {
         "agent": (3, 0.06, 1, 5, INF, True, True),
         "ball": (1, 0.1, 2, 0, INF, True, True),
         "target": (1, 0.05, 1, 5, INF, False, False),
     },
-    ("cooperative_push_v0", 6): {
+    ("cooperative_push_v1", 6): {
         "agent": (6, 0.04, 1, 5, INF, True, True),
         "ball": (1, 0.1, 4, 0, INF, True, True),
         "target": (1, 0.05, 1, 5, INF, False, False),
     },
 }
 WORLD_RADIUS = {
-    ("cooperative_navigation_v0", 3): 3.0,
-    ("cooperative_navigation_v0", 6): 1.5,
-    ("prey_predator_v0", 3): 1.0,
-    ("prey_predator_v0", 6): 1.5,
+    ("cooperative_navigation_v1", 3): 3.0,
+    ("cooperative_navigation_v1", 6): 1.5,
+    ("prey_predator_v1", 3): 1.0,
+    ("prey_predator_v1", 6): 1.5,
 }
 
 
@@ -94,29 +94,35 @@ def spawn_many(task: str, n: int, seeds: int = 30) -> np.ndarray:
 
 @pytest.mark.parametrize("n", [3, 6])
 def test_navigation_spawn(n: int) -> None:
-    r = WORLD_RADIUS["cooperative_navigation_v0", n]
-    pos = spawn_many("cooperative_navigation_v0", n)
+    r = WORLD_RADIUS["cooperative_navigation_v1", n]
+    pos = spawn_many("cooperative_navigation_v1", n)
     assert np.abs(pos).max() <= r
     landmarks = pos[:, n:]
     gaps = np.linalg.norm(landmarks[:, :, None] - landmarks[:, None], axis=-1)
     gaps += np.eye(n) * 1e9
-    assert gaps.min() >= 0.3  # "spread with a minimum separation" (0.3 in the card)
+    if n == 6:  # PIC's simple_spread_n6: uniform landmarks, which do come close
+        assert gaps.min() < 0.675
+    else:  # PIC's Poisson disc of radius 4.5 agent sizes
+        assert gaps.min() > 0.675
     assert np.abs(pos[:, :n]).max() > 0.8 * r  # agents use the whole arena
+    assert np.abs(landmarks).max() > 0.8 * r
 
 
 @pytest.mark.parametrize("n", [3, 6])
 def test_prey_predator_spawn(n: int) -> None:
-    r = WORLD_RADIUS["prey_predator_v0", n]
-    pos = spawn_many("prey_predator_v0", n)
+    r = WORLD_RADIUS["prey_predator_v1", n]
+    pos = spawn_many("prey_predator_v1", n)
     movers = n + n // 3
     assert np.abs(pos[:, :movers]).max() <= r
-    assert np.abs(pos[:, movers:]).max() <= 0.9 * r
+    extent = 0.9 if n == 3 else r - 0.1  # PIC's obstacle spawn
+    assert np.abs(pos[:, movers:]).max() <= extent
+    assert np.abs(pos[:, movers:]).max() > 0.9 * extent
     assert np.abs(pos[:, :movers]).max() > 0.9 * r
 
 
 @pytest.mark.parametrize("n", [3, 6])
 def test_push_spawn(n: int) -> None:
-    pos = spawn_many("cooperative_push_v0", n, seeds=60)
+    pos = spawn_many("cooperative_push_v1", n, seeds=60)
     assert np.abs(pos[:, :n]).max() <= 1.0
     assert np.abs(pos[:, n:]).max() <= 0.8
     assert np.linalg.norm(pos[:, n] - pos[:, n + 1], axis=-1).min() >= 0.8
@@ -125,7 +131,7 @@ def test_push_spawn(n: int) -> None:
 VALID_N = [
     pytest.param(task, n, id=f"{task}-N{n}")
     for task in TASKS
-    for n in ((3, 6, 9, 12) if task == "prey_predator_v0" else (1, 2, 4, 5, 9))
+    for n in ((3, 6, 9, 12) if task == "prey_predator_v1" else (1, 2, 4, 5, 9))
 ]
 
 
@@ -151,7 +157,7 @@ def test_other_team_sizes_build_and_step(task: str, n: int) -> None:
 )
 def test_push_scaling_rule(n: int, agent_radius: float, ball_mass: float) -> None:
     """The card: ball mass 2 N / 3; agent radius 0.06 (N <= 3) .. linear .. 0.04 (N >= 6)."""
-    spec = make("cooperative_push_v0", N=n).unwrapped.core.spec
+    spec = make("cooperative_push_v1", N=n).unwrapped.core.spec
     assert spec.radius[:n] == pytest.approx(agent_radius, rel=1e-12)
     assert spec.mass[n] == pytest.approx(ball_mass, rel=1e-12)
 
@@ -159,12 +165,12 @@ def test_push_scaling_rule(n: int, agent_radius: float, ball_mass: float) -> Non
 @pytest.mark.parametrize(
     ("task", "n", "radius"),
     [
-        ("cooperative_navigation_v0", 1, 3.0),
-        ("cooperative_navigation_v0", 4, 2.5),
-        ("cooperative_navigation_v0", 5, 2.0),
-        ("cooperative_navigation_v0", 9, 1.5 * math.sqrt(9 / 6)),
-        ("prey_predator_v0", 9, 1.5 * math.sqrt(9 / 6)),
-        ("prey_predator_v0", 12, 1.5 * math.sqrt(2)),
+        ("cooperative_navigation_v1", 1, 3.0),
+        ("cooperative_navigation_v1", 4, 2.5),
+        ("cooperative_navigation_v1", 5, 2.0),
+        ("cooperative_navigation_v1", 9, 1.5 * math.sqrt(9 / 6)),
+        ("prey_predator_v1", 9, 1.5 * math.sqrt(9 / 6)),
+        ("prey_predator_v1", 12, 1.5 * math.sqrt(2)),
     ],
 )
 def test_world_radius_scaling_rule(task: str, n: int, radius: float) -> None:
@@ -174,7 +180,7 @@ def test_world_radius_scaling_rule(task: str, n: int, radius: float) -> None:
 
 @pytest.mark.parametrize("n", [9, 12])
 def test_prey_predator_counts_for_bigger_teams(n: int) -> None:
-    spec = make("prey_predator_v0", N=n).unwrapped.core.spec
+    spec = make("prey_predator_v1", N=n).unwrapped.core.spec
     assert spec.roles.count("prey") == n // 3
     assert spec.roles.count("obstacle") == n // 3 + 1
 
@@ -189,21 +195,21 @@ def test_preset_helper() -> None:
 
 
 BAD_N: list[Any] = [
-    ("cooperative_navigation_v0", 0, "positive integer"),
-    ("cooperative_navigation_v0", -1, "positive integer"),
-    ("cooperative_navigation_v0", "3", "integer"),
-    ("cooperative_navigation_v0", 2.0, "integer"),
-    ("cooperative_navigation_v0", None, "integer"),
-    ("cooperative_navigation_v0", True, "integer"),
-    ("cooperative_push_v0", 0, "positive integer"),
-    ("cooperative_push_v0", -3, "positive integer"),
-    ("cooperative_push_v0", "3", "integer"),
-    ("prey_predator_v0", 4, "multiple of 3"),
-    ("prey_predator_v0", 0, "multiple of 3"),
-    ("prey_predator_v0", 1, "multiple of 3"),
-    ("prey_predator_v0", 2, "multiple of 3"),
-    ("prey_predator_v0", -3, "multiple of 3"),
-    ("prey_predator_v0", "6", "integer"),
+    ("cooperative_navigation_v1", 0, "positive integer"),
+    ("cooperative_navigation_v1", -1, "positive integer"),
+    ("cooperative_navigation_v1", "3", "integer"),
+    ("cooperative_navigation_v1", 2.0, "integer"),
+    ("cooperative_navigation_v1", None, "integer"),
+    ("cooperative_navigation_v1", True, "integer"),
+    ("cooperative_push_v1", 0, "positive integer"),
+    ("cooperative_push_v1", -3, "positive integer"),
+    ("cooperative_push_v1", "3", "integer"),
+    ("prey_predator_v1", 4, "multiple of 3"),
+    ("prey_predator_v1", 0, "multiple of 3"),
+    ("prey_predator_v1", 1, "multiple of 3"),
+    ("prey_predator_v1", 2, "multiple of 3"),
+    ("prey_predator_v1", -3, "multiple of 3"),
+    ("prey_predator_v1", "6", "integer"),
 ]
 
 
@@ -218,7 +224,7 @@ def test_bad_team_size(task: str, n: Any, allowed: str) -> None:
 
 
 def test_numpy_integer_team_size() -> None:
-    env = make("cooperative_push_v0", N=np.int64(4))
+    env = make("cooperative_push_v1", N=np.int64(4))
     env.reset(seed=0)
     env.step(noop(env))
     assert env.possible_agents == [f"agent_{i}" for i in range(4)]
@@ -227,12 +233,12 @@ def test_numpy_integer_team_size() -> None:
 @pytest.mark.parametrize(
     ("task", "n", "half_extent"),
     [
-        ("cooperative_navigation_v0", 3, 1.1 * 3.0 + 0.15),
-        ("cooperative_navigation_v0", 6, 1.1 * 1.5 + 0.15),
-        ("prey_predator_v0", 3, 1.1 * 1.0 + 0.2),
-        ("prey_predator_v0", 6, 1.1 * 1.5 + 0.2),
-        ("cooperative_push_v0", 3, 1.2),
-        ("cooperative_push_v0", 6, 1.2),
+        ("cooperative_navigation_v1", 3, 1.1 * 3.0 + 0.15),
+        ("cooperative_navigation_v1", 6, 1.1 * 1.5 + 0.15),
+        ("prey_predator_v1", 3, 1.1 * 1.0 + 0.2),
+        ("prey_predator_v1", 6, 1.1 * 1.5 + 0.2),
+        ("cooperative_push_v1", 3, 1.2),
+        ("cooperative_push_v1", 6, 1.2),
     ],
 )
 def test_camera_extent_as_in_the_card(task: str, n: int, half_extent: float) -> None:
@@ -244,7 +250,7 @@ def test_camera_extent_as_in_the_card(task: str, n: int, half_extent: float) -> 
 
 def test_navigation_drawn_radii_as_in_the_card() -> None:
     """The card: at 84 px, agents are drawn 3.5 px and landmarks 2.5 px in radius."""
-    core = make("cooperative_navigation_v0").unwrapped.core
+    core = make("cooperative_navigation_v1").unwrapped.core
     np.testing.assert_array_equal(core.radius_px, [3.5] * 3 + [2.5] * 3)
 
 
@@ -266,7 +272,7 @@ def test_drawn_radius_rule(task: str, size: int) -> None:
 @pytest.mark.parametrize("n", [3, 6])
 def test_escaping_prey_stay_in_view(n: int) -> None:
     """The scripted prey keep near the arena: over long episodes they never leave the view."""
-    env = make("prey_predator_v0", N=n, max_cycles=200)
+    env = make("prey_predator_v1", N=n, max_cycles=200)
     core = env.unwrapped.core
     for seed in range(4):
         env.reset(seed=seed)
@@ -280,7 +286,7 @@ def test_escaping_prey_stay_in_view(n: int) -> None:
 
 @pytest.mark.parametrize("seed", range(5))
 def test_prey_flee_the_nearest_predator(seed: int) -> None:
-    env = make("prey_predator_v0")
+    env = make("prey_predator_v1")
     env.reset(seed=seed)
     # prey at the centre, one predator just left of it, the others and the obstacles far away
     pos = np.array([[-0.3, 0.0], [-0.9, 0.9], [-0.9, -0.9], [0.0, 0.0], [0.9, 0.9], [0.9, -0.9]])

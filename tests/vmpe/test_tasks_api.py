@@ -162,10 +162,13 @@ def test_spaces_are_cached_and_documented(task: str, cont: bool) -> None:
 
 
 @pytest.mark.parametrize("task", TASKS)
-@pytest.mark.parametrize("max_cycles", [1, 25, 7])
-def test_truncation_without_termination(task: str, max_cycles: int) -> None:
-    kwargs = {} if max_cycles == 25 else {"max_cycles": max_cycles}  # 25 is the default
+@pytest.mark.parametrize("max_cycles", [1, None, 7])
+def test_truncation_without_termination(task: str, max_cycles: int | None) -> None:
+    kwargs = {} if max_cycles is None else {"max_cycles": max_cycles}
     env = make(task, **kwargs)
+    if max_cycles is None:  # the task's own length: the paper's 50 steps for push, else 25
+        max_cycles = 50 if task == "cooperative_push_v1" else 25
+        assert env.unwrapped.max_cycles == max_cycles
     env.reset(seed=0)
     for t in range(1, max_cycles + 1):
         _, rewards, terms, truncs, _ = env.step(noop(env))

@@ -24,7 +24,7 @@ def single_envs(task: str, count: int, seed: int, **kwargs: object) -> list:
 @pytest.mark.parametrize("task", TASKS)
 @pytest.mark.parametrize("continuous", [False, True])
 def test_vector_env_is_bit_identical_to_single_envs(task: str, continuous: bool) -> None:
-    n, arenas, seed = (6 if task == "prey_predator_v0" else 3), 4, 11
+    n, arenas, seed = (6 if task == "prey_predator_v1" else 3), 4, 11
     kwargs = {"N": n, "max_cycles": 10, "continuous_actions": continuous}
     venv = vmpe.vector_env(task, arenas, **kwargs)
     venv.seed(seed)
@@ -63,10 +63,10 @@ def test_vector_env_is_bit_identical_to_single_envs(task: str, continuous: bool)
 
 
 def test_state_observations_match_single_env() -> None:
-    venv = vmpe.vector_env("cooperative_push_v0", 2, obs_type="state")
+    venv = vmpe.vector_env("cooperative_push_v1", 2, obs_type="state")
     venv.seed(3)
     obs = venv.reset()
-    envs = single_envs("cooperative_push_v0", 2, 3, obs_type="state")
+    envs = single_envs("cooperative_push_v1", 2, 3, obs_type="state")
     assert obs.dtype == np.float32 and obs.shape == (6, venv.observation_space.shape[0])
     for b, env in enumerate(envs):
         single, _ = env.reset(seed=3 + b)
@@ -75,7 +75,7 @@ def test_state_observations_match_single_env() -> None:
 
 
 def test_slots_are_env_major_and_share_team_reward() -> None:
-    venv = vmpe.vector_env("cooperative_navigation_v0", 3, N=2)
+    venv = vmpe.vector_env("cooperative_navigation_v1", 3, N=2)
     assert isinstance(venv, VecEnv)
     assert venv.num_envs == 6 and venv.num_arenas == 3 and venv.num_agents == 2
     obs = venv.reset()
@@ -89,7 +89,7 @@ def test_slots_are_env_major_and_share_team_reward() -> None:
 
 
 def test_seed_semantics_follow_sb3() -> None:
-    venv = vmpe.vector_env("prey_predator_v0", 2)
+    venv = vmpe.vector_env("prey_predator_v1", 2)
     seeds = venv.seed(5)
     assert len(seeds) == venv.num_envs and seeds[:3] == [5, 5, 5] and seeds[3:] == [6, 6, 6]
     a = venv.reset()
@@ -101,7 +101,7 @@ def test_seed_semantics_follow_sb3() -> None:
 
 
 def test_observations_are_fresh_arrays() -> None:
-    venv = vmpe.vector_env("cooperative_navigation_v0", 2)
+    venv = vmpe.vector_env("cooperative_navigation_v1", 2)
     first = venv.reset()
     kept = first.copy()
     venv.step(np.ones(venv.num_envs, dtype=np.int64))
@@ -109,7 +109,7 @@ def test_observations_are_fresh_arrays() -> None:
 
 
 def test_render_labels_ground_truth_and_render() -> None:
-    venv = vmpe.vector_env("cooperative_push_v0", 2, render_mode="rgb_array")
+    venv = vmpe.vector_env("cooperative_push_v1", 2, render_mode="rgb_array")
     obs = venv.reset()
     labels, names = venv.render_labels()
     assert labels.shape == (2, 84, 84) and names[0] == "background"
@@ -122,7 +122,7 @@ def test_render_labels_ground_truth_and_render() -> None:
 
 
 def test_sb3_wrappers_and_ppo_accept_it() -> None:
-    venv = VecMonitor(vmpe.vector_env("cooperative_navigation_v0", 2, image_size=36))
+    venv = VecMonitor(vmpe.vector_env("cooperative_navigation_v1", 2, image_size=36))
     assert venv.get_attr("render_mode") == [None] * 6
     assert venv.env_is_wrapped(VecMonitor) == [False] * 6
     model = PPO(
@@ -140,7 +140,7 @@ def test_sb3_wrappers_and_ppo_accept_it() -> None:
 
 
 def test_pickle_round_trip_continues_identically() -> None:
-    venv = vmpe.vector_env("prey_predator_v0", 2)
+    venv = vmpe.vector_env("prey_predator_v1", 2)
     venv.seed(1)
     venv.reset()
     venv.step(np.full(venv.num_envs, 2))
@@ -154,9 +154,9 @@ def test_pickle_round_trip_continues_identically() -> None:
 @pytest.mark.parametrize(
     ("args", "match"),
     [
-        (("cooperative_navigation_v0", 0), "num_envs must be a positive int"),
-        (("cooperative_navigation_v0", -3), "num_envs must be a positive int"),
-        (("cooperative_navigation_v0", 2.5), "num_envs must be a positive int"),
+        (("cooperative_navigation_v1", 0), "num_envs must be a positive int"),
+        (("cooperative_navigation_v1", -3), "num_envs must be a positive int"),
+        (("cooperative_navigation_v1", 2.5), "num_envs must be a positive int"),
         (("navigation", 2), "unknown vmpe task 'navigation'; tasks are"),
         ((np, 2), "unknown vmpe task"),
     ],
@@ -167,8 +167,8 @@ def test_bad_arguments_raise_value_error(args: tuple, match: str) -> None:
 
 
 def test_bad_actions_leave_the_vector_env_usable() -> None:
-    venv = vmpe.vector_env("cooperative_navigation_v0", 2)
-    twin = vmpe.vector_env("cooperative_navigation_v0", 2)
+    venv = vmpe.vector_env("cooperative_navigation_v1", 2)
+    twin = vmpe.vector_env("cooperative_navigation_v1", 2)
     venv.seed(0)
     twin.seed(0)
     venv.reset()
@@ -187,7 +187,7 @@ def test_bad_actions_leave_the_vector_env_usable() -> None:
 
 
 def test_partial_set_attr_is_refused() -> None:
-    venv = vmpe.vector_env("cooperative_navigation_v0", 1)
+    venv = vmpe.vector_env("cooperative_navigation_v1", 1)
     with pytest.raises(ValueError, match="all slots at once"):
         venv.set_attr("max_cycles", 5, indices=[0])
     venv.set_attr("max_cycles", 5)

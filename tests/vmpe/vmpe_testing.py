@@ -7,25 +7,25 @@ from typing import Any
 
 import numpy as np
 
-from vmpe import cooperative_navigation_v0, cooperative_push_v0, prey_predator_v0
+from vmpe import cooperative_navigation_v1, cooperative_push_v1, prey_predator_v1
 from vmpe.parallel_env import VmpeParallelEnv
 
 MODULES: dict[str, ModuleType] = {
-    "cooperative_navigation_v0": cooperative_navigation_v0,
-    "prey_predator_v0": prey_predator_v0,
-    "cooperative_push_v0": cooperative_push_v0,
+    "cooperative_navigation_v1": cooperative_navigation_v1,
+    "prey_predator_v1": prey_predator_v1,
+    "cooperative_push_v1": cooperative_push_v1,
 }
 TASKS = tuple(MODULES)
 # The non-agent roles of each task, and the team sizes every task accepts.
 ROLES = {
-    "cooperative_navigation_v0": ("landmark",),
-    "prey_predator_v0": ("prey", "obstacle"),
-    "cooperative_push_v0": ("ball", "target"),
+    "cooperative_navigation_v1": ("landmark",),
+    "prey_predator_v1": ("prey", "obstacle"),
+    "cooperative_push_v1": ("ball", "target"),
 }
 GYM_IDS = {
-    "vmpe/CooperativeNavigation-v0": "cooperative_navigation_v0",
-    "vmpe/PreyPredator-v0": "prey_predator_v0",
-    "vmpe/CooperativePush-v0": "cooperative_push_v0",
+    "vmpe/CooperativeNavigation-v1": "cooperative_navigation_v1",
+    "vmpe/PreyPredator-v1": "prey_predator_v1",
+    "vmpe/CooperativePush-v1": "cooperative_push_v1",
 }
 Step = tuple[dict[str, Any], dict[str, float], dict[str, bool], dict[str, bool], dict[str, Any]]
 

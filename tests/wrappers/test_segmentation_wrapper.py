@@ -42,14 +42,14 @@ def test_label_map_and_colour_thresholds_agree_with_the_image(task: str) -> None
 
 
 def test_one_hot_channels_partition_the_image() -> None:
-    env = SegmentationWrapper(make_task("cooperative_push_v0", N=3), one_hot=True, on_value=255)
+    env = SegmentationWrapper(make_task("cooperative_push_v1", N=3), one_hot=True, on_value=255)
     obs, _ = env.reset(seed=0)
     x = obs["agent_1"]
     assert x.shape == (len(env.classes), 84, 84) and x.dtype == np.uint8
     assert set(np.unique(x).tolist()) == {0, 255}
     assert np.all(x.sum(axis=0, dtype=np.int64) == 255)
     assert env.observation_space("agent_1").contains(x)
-    ids = SegmentationWrapper(make_task("cooperative_push_v0", N=3)).reset(seed=0)[0]["agent_1"]
+    ids = SegmentationWrapper(make_task("cooperative_push_v1", N=3)).reset(seed=0)[0]["agent_1"]
     assert np.array_equal(x.argmax(axis=0), ids[0])
 
 

@@ -49,7 +49,7 @@ def test_observations_stay_in_their_cached_spaces(task: str) -> None:
 
 
 def test_default_ego_is_the_agents_own_disc_at_its_true_position() -> None:
-    env = wrap(make_task("cooperative_navigation_v0", N=6))
+    env = wrap(make_task("cooperative_navigation_v1", N=6))
     obs, infos = env.reset(seed=1)
     c = len(env.categories)
     for _ in range(5):
@@ -69,8 +69,8 @@ def test_default_ego_is_the_agents_own_disc_at_its_true_position() -> None:
 
 
 def test_reset_restarts_tracks_and_same_seed_same_observations() -> None:
-    a = wrap(make_task("prey_predator_v0", N=6), drop_rate=0.4)
-    b = wrap(make_task("prey_predator_v0", N=6), drop_rate=0.4)
+    a = wrap(make_task("prey_predator_v1", N=6), drop_rate=0.4)
+    b = wrap(make_task("prey_predator_v1", N=6), drop_rate=0.4)
     for env in (a, b):
         env.reset(seed=5)
         for _ in range(3):
@@ -86,7 +86,7 @@ def test_reset_restarts_tracks_and_same_seed_same_observations() -> None:
 
 
 def test_unseen_blank_zeros_every_unseen_real_node_frame() -> None:
-    env = wrap(make_task("cooperative_navigation_v0", N=6), drop_rate=0.4, unseen="blank")
+    env = wrap(make_task("cooperative_navigation_v1", N=6), drop_rate=0.4, unseen="blank")
     obs, _ = env.reset(seed=3)
     frame = env.graphs.frame_size
     seen_col = len(env.categories) + 6
@@ -104,7 +104,7 @@ def test_unseen_blank_zeros_every_unseen_real_node_frame() -> None:
 
 def test_drop_rate_drops_detections_seeded_by_reset() -> None:
     def unseen_counts(seed: int, rate: float) -> list[int]:
-        env = wrap(make_task("cooperative_navigation_v0", N=6), drop_rate=rate)
+        env = wrap(make_task("cooperative_navigation_v1", N=6), drop_rate=rate)
         env.reset(seed=seed)
         counts = [int((~env.tracks.seen).sum())]
         while env.agents:
@@ -276,7 +276,7 @@ def test_spaces_feed_stable_baselines3_extractors() -> None:
     from stable_baselines3.common import preprocessing, torch_layers
 
     for obs_format in ("dict", "box"):
-        env = wrap(make_task("cooperative_push_v0", N=3), obs_format=obs_format)
+        env = wrap(make_task("cooperative_push_v1", N=3), obs_format=obs_format)
         obs, _ = env.reset(seed=0)
         space = env.observation_space("agent_0")
         if obs_format == "dict":
@@ -304,7 +304,7 @@ def test_a_first_frame_without_objects_gives_masked_padding() -> None:
 
 
 def test_default_detector_comes_from_the_palette_with_agents_as_single_objects() -> None:
-    env = SemanticTrackletWrapper(make_task("cooperative_navigation_v0", N=3))
+    env = SemanticTrackletWrapper(make_task("cooperative_navigation_v1", N=3))
     assert isinstance(env.detector, ColorDetector)
     assert env.detector.single == {"agent_0", "agent_1", "agent_2"}
     assert env.roles == tuple(env.unwrapped.palette)
@@ -315,7 +315,7 @@ def test_default_detector_comes_from_the_palette_with_agents_as_single_objects()
 
 
 def test_default_detector_serves_teams_beyond_63_colours() -> None:
-    env = SemanticTrackletWrapper(make_task("cooperative_navigation_v0", N=70))
+    env = SemanticTrackletWrapper(make_task("cooperative_navigation_v1", N=70))
     assert len(env.unwrapped.palette) == 71
     obs, infos = env.reset(seed=0)
     for _ in range(3):

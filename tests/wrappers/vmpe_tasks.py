@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-TASKS = ("cooperative_navigation_v0", "prey_predator_v0", "cooperative_push_v0")
+TASKS = ("cooperative_navigation_v1", "prey_predator_v1", "cooperative_push_v1")
 
 
 def make_task(task: str, **kwargs: Any) -> Any:

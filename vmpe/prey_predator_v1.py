@@ -1,9 +1,9 @@
 """Visual Prey and Predator: N predators chase N // 3 faster scripted prey, seen from pixels.
 
 ```python
-from vmpe import prey_predator_v0
+from vmpe import prey_predator_v1
 
-env = prey_predator_v0.parallel_env(N=3)
+env = prey_predator_v1.parallel_env(N=3)
 ```
 
 | | |
@@ -14,9 +14,11 @@ env = prey_predator_v0.parallel_env(N=3)
 | State | the same image (`env.state()`) |
 | Episode | truncates after `max_cycles` steps (default 25), never terminates early |
 
-**Reward** (the team reward, identical for every predator each step): `+10` per touching
-(predator, prey) pair, minus `0.1 *` the sum over predators of the distance to the nearest prey,
-minus 1 per touching predator pair (centres closer than the sum of the radii).
+**Reward** (the team reward, identical for every predator each step), as in PIC's scenario files
+(`simple_tag_n3.py`, `simple_tag_n6.py`): `+10` per touching (predator, prey) pair (centres
+closer than the sum of the radii), minus `0.1 *` the sum over predators of the distance to the
+nearest prey. Predators that touch each other are not penalised: the paper's text says they are,
+its code does not, and its numbers come from its code.
 
 **Prey** are not learners. `prey_policy="escape"` (default): each prey accelerates away from the
 predators (each predator's push weighted by the inverse of its distance), away from obstacles it
@@ -30,7 +32,7 @@ is about to hit, back towards the arena when beyond `0.8 R` from the centre, plu
 |---|---|---|---|---|---|
 | predator (agent) | 0.075 | 1 | 3.0 / 1.0 | yes | `U[-R, R]^2` |
 | prey | 0.05 | 1 | 4.0 / 1.3 | yes | `U[-R, R]^2` |
-| obstacle | 0.2 | - | fixed | yes | `U[-0.9 R, 0.9 R]^2` |
+| obstacle | 0.2 | - | fixed | yes | `U[-0.9, 0.9]^2` (N=3), `U[-(R - 0.1), R - 0.1]^2` (N>=6) |
 
 `N` must be a multiple of 3. World radius `R` = 1 at N = 3 and 1.5 at N = 6; `3 < N < 6` cannot
 occur; `N > 6` grows `R = 1.5 * sqrt(N / 6)`. The fixed camera shows `[-h, h]^2` with
@@ -44,7 +46,8 @@ black).
 | `N` | 3 | number of predators, a positive multiple of 3 |
 | `prey_policy` | `"escape"` | `"escape"` (scripted) or `"random"` |
 
-**Version history**: v0 (vmpe 0.1.0): first release.
+**Version history**: v1: PIC's reward (no predator-collision term) and obstacle spawn
+(`R - 0.1` from N = 6). v0 (vmpe 0.1.0): first release.
 """
 
 from __future__ import annotations
@@ -56,7 +59,7 @@ import numpy as np
 
 from vmpe.parallel_env import VmpeParallelEnv, make_env_functions, task_card
 from vmpe.physics import discrete_to_force
-from vmpe.scenario import Scenario, build_spec, check_team_size, count_pairs, preset
+from vmpe.scenario import Scenario, build_spec, check_team_size, preset
 
 __doc__ = task_card(__doc__)
 
@@ -73,7 +76,7 @@ OBSTACLE_AVOIDANCE = 0.2
 class PreyPredatorScenario(Scenario):
     """Prey and predator at team size ``N`` (a multiple of 3)."""
 
-    name = "prey_predator_v0"
+    name = "prey_predator_v1"
     roles: ClassVar[tuple[str, ...]] = ("prey", "obstacle")
 
     def __init__(self, N: int = 3, prey_policy: str = "escape") -> None:
@@ -96,12 +99,15 @@ class PreyPredatorScenario(Scenario):
         )
         self.prey = slice(n, n + self.num_prey)
         self.obstacles = slice(n + self.num_prey, None)
+        # PIC: landmarks in U[-0.9, 0.9] at N = 3 (R = 1), U[-(R - 0.1), R - 0.1] at N = 6.
+        self.obstacle_extent = 0.9 if n < 6 else self.world_radius - 0.1
         self.view_half_extent = 1.1 * self.world_radius + OBSTACLE["radius"]
 
     def spawn(self, rng: np.random.Generator) -> np.ndarray:
         r = self.world_radius
         movers = rng.uniform(-r, r, (self.num_agents + self.num_prey, 2))
-        obstacles = rng.uniform(-0.9 * r, 0.9 * r, (self.num_obstacles, 2))
+        e = self.obstacle_extent
+        obstacles = rng.uniform(-e, e, (self.num_obstacles, 2))
         return np.concatenate([movers, obstacles])
 
     def reward(self, pos: np.ndarray, dist: np.ndarray) -> np.ndarray:
@@ -109,8 +115,7 @@ class PreyPredatorScenario(Scenario):
         touching = self.touching(dist)
         catches = touching[:, :n, self.prey].sum(axis=(1, 2))
         chase = dist[:, :n, self.prey].min(axis=2).sum(axis=1)
-        collisions = count_pairs(touching[:, :n, :n])
-        return 10.0 * catches - 0.1 * chase - collisions
+        return 10.0 * catches - 0.1 * chase
 
     def scripted_force(
         self,

@@ -1,9 +1,9 @@
 """Visual Cooperative Push: N agents push one heavy ball onto a target, seen from pixels.
 
 ```python
-from vmpe import cooperative_push_v0
+from vmpe import cooperative_push_v1
 
-env = cooperative_push_v0.parallel_env(N=3)
+env = cooperative_push_v1.parallel_env(N=3)
 ```
 
 | | |
@@ -12,9 +12,10 @@ env = cooperative_push_v0.parallel_env(N=3)
 | Actions | `Discrete(5)`: no-op, left, right, down, up (force 5), or `Box(0, 1, (5,))` |
 | Observation | the same top-down image for every agent, `Box(0, 255, (84, 84, 3), uint8)` |
 | State | the same image (`env.state()`) |
-| Episode | truncates after `max_cycles` steps (default 25), never terminates early |
+| Episode | truncates after `max_cycles` steps (default 50, the paper's), never terminates early |
 
-**Reward** (the team reward, identical for every agent each step):
+**Reward** (the team reward, identical for every agent each step), as in PIC's scenario files
+(`simple_coop_push_n3.py`, `simple_coop_push_n6.py`):
 `-2 * d(ball, target) - 0.1 * min over agents of d(agent, ball) + 0.1 * (agents touching the ball)`,
 touching meaning centres closer than the sum of the radii.
 
@@ -37,7 +38,8 @@ teams); the agent radius is 0.06 for `N <= 3`, interpolated linearly for `3 < N 
 |---|---|---|
 | `N` | 3 | number of agents, `N >= 1` |
 
-**Version history**: v0 (vmpe 0.1.0): first release.
+**Version history**: v1: 50-step episodes (the paper's; 25 left almost no room to learn).
+v0 (vmpe 0.1.0): first release.
 """
 
 from __future__ import annotations
@@ -62,8 +64,9 @@ _MAX_TRIES = 100
 class PushScenario(Scenario):
     """Cooperative push at team size ``N``."""
 
-    name = "cooperative_push_v0"
+    name = "cooperative_push_v1"
     roles: ClassVar[tuple[str, ...]] = ("ball", "target")
+    episode_steps: ClassVar[int] = 50
 
     def __init__(self, N: int = 3) -> None:
         super().__init__(check_team_size(self.name, N))
