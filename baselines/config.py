@@ -11,6 +11,7 @@ import os
 from dataclasses import dataclass, field
 from typing import Any
 
+import vmpe
 from vmpe.registration import SHORT_NAMES
 from wrappers.graph import UNSEEN_MODES
 from wrappers.stream import check_drop_rate
@@ -18,8 +19,11 @@ from wrappers.stream import check_drop_rate
 TASKS: dict[str, str] = dict(SHORT_NAMES)
 """CLI task names and the vmpe task modules they stand for (from vmpe's table of tasks)."""
 
-EPISODE_STEPS = 25
-"""Steps per episode in every vmpe task (``max_cycles``), as in the paper's VMPE."""
+EPISODE_STEPS: dict[str, int] = {
+    task: getattr(vmpe, module).raw_env.scenario_cls.episode_steps for task, module in TASKS.items()
+}
+"""Steps per episode of each task (its ``max_cycles`` default): 25, and 50 for push, as in the
+paper's VMPE ("episode length is either 25 or 50 steps")."""
 
 BASELINES: dict[tuple[str, str], str] = {
     ("pixels", "cnn"): "None+CNN",
@@ -58,7 +62,8 @@ class PPOConfig:
     """PPO hyperparameters, the same for every representation and task.
 
     ``num_arenas`` arenas of N agents give ``num_arenas * N`` slots; a rollout is ``n_steps``
-    steps of every slot (``n_steps`` a multiple of the 25-step episode).
+    steps of every slot (one 25-step episode of each arena; half of push's 50-step episode,
+    which PPO bootstraps like any rollout that ends mid-episode).
 
     The values were chosen on the ground-truth state vectors only (a reference outside the
     comparison), never on the four representations, so none of them is favoured; how they were
@@ -141,6 +146,11 @@ class TrainArgs:
         return PAIRS[(self.repr, self.arch)]
 
     @property
+    def episode_steps(self) -> int:
+        """Steps per episode of the run's task."""
+        return EPISODE_STEPS[self.task]
+
+    @property
     def rollout_steps(self) -> int:
         """Agent-steps per PPO rollout."""
         return self.ppo.num_arenas * self.agents * self.ppo.n_steps
@@ -152,7 +162,7 @@ class TrainArgs:
 
     def eval_every(self) -> int:
         """Training episodes (arena episodes) between evaluations, a multiple of num_arenas."""
-        episodes = self.total_timesteps() // (self.agents * EPISODE_STEPS)
+        episodes = self.total_timesteps() // (self.agents * self.episode_steps)
         arenas = self.ppo.num_arenas
         rounds = max(1, round(episodes / arenas / max(1, self.evaluations)))
         return rounds * arenas
@@ -220,8 +230,8 @@ def check_args(args: TrainArgs) -> None:
         raise ValueError(f"--timesteps must be >= 1, got {args.timesteps}")
     if args.evaluations < 1 or args.eval_episodes < 1:
         raise ValueError("--evaluations and --eval-episodes must be >= 1")
-    if args.ppo.n_steps % EPISODE_STEPS:
-        raise ValueError(f"PPOConfig.n_steps must be a multiple of {EPISODE_STEPS}")
+    if args.ppo.n_steps < 1 or args.ppo.num_arenas < 1:
+        raise ValueError("PPOConfig.n_steps and PPOConfig.num_arenas must be >= 1")
 
 
 def to_dict(args: TrainArgs) -> dict[str, Any]:

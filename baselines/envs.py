@@ -23,7 +23,7 @@ from supersuit import concat_vec_envs_v1, pettingzoo_env_to_vec_env_v1
 from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
 
 import vmpe
-from baselines.config import EPISODE_STEPS, REPRS, TASKS
+from baselines.config import REPRS, TASKS
 from baselines.representations import PixelsVecEnv, SegmentationVecEnv, StateVecEnv, TrackletVecEnv
 from wrappers.base import ObservationWrapperBase
 from wrappers.image_source import ImageSource, check_image_source, grab_image
@@ -81,7 +81,6 @@ def make_vmpe_vec_env(
         num_arenas,
         N=N,
         image_size=image_size,
-        max_cycles=EPISODE_STEPS,
         obs_type=obs_type,
     )
     if representation == "state":

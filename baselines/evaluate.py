@@ -25,7 +25,7 @@ import torch
 from baselines.checkpoints import CheckpointError, check_spaces, load_model, resolve_model_path
 from baselines.config import DEVICES, TASKS, TrainArgs, check_args, from_dict
 from baselines.envs import make_vmpe_vec_env
-from baselines.evaluation import model_act, random_act, summarize, team_returns
+from baselines.evaluation import evaluate_policy, model_act, random_act, summarize, team_returns
 from baselines.gif import record_gif
 from baselines.train import EVAL_SEED
 
@@ -59,8 +59,9 @@ def evaluate(
     """Evaluate ``checkpoint`` on ``episodes`` episodes (arena ``j`` seeded ``seed + j``), with
     the policy on ``device`` (``auto``: a GPU where torch sees one).
 
-    Returns the paper-convention ``mean``/``std``, the team return's, the per-episode team
-    returns, and with ``random_baseline`` the same for uniformly random actions.
+    Returns the paper-convention ``mean``/``std`` and the team return's, with sampled actions
+    (the protocol's) and under ``deterministic_*`` with the most likely ones, the per-episode
+    team returns of both, and with ``random_baseline`` the same for uniformly random actions.
     """
     torch.set_num_threads(1)
     path = resolve_model_path(checkpoint)
@@ -71,7 +72,7 @@ def evaluate(
     check_args(args)
     venv = make_vmpe_vec_env(num_arenas=episodes, **args.env_kwargs())
     check_spaces(model, venv, path)
-    team = team_returns(model_act(model), venv, args.agents, seed)
+    stats = evaluate_policy(model, venv, args.agents, seed)
     out: dict[str, Any] = {
         "checkpoint": str(path),
         "baseline": args.baseline,
@@ -79,8 +80,9 @@ def evaluate(
         "agents": args.agents,
         "episodes": episodes,
         "seed": seed,
-        **summarize(team, args.agents),
-        "team_returns": team.tolist(),
+        **{k: v for k, v in stats.items() if not k.endswith("team")},
+        "team_returns": stats["team"].tolist(),
+        "deterministic_team_returns": stats["deterministic_team"].tolist(),
     }
     if random_baseline:
         act = random_act(venv.num_envs, int(venv.action_space.n), seed)
@@ -132,8 +134,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     line = (
         f"{out['baseline']} on {out['task']} N={out['agents']}, {out['episodes']} episodes: "
-        f"{out['mean']:.1f} +- {out['std']:.1f} (paper convention; team return "
-        f"{out['team_mean']:.1f} +- {out['team_std']:.1f})"
+        f"{out['mean']:.1f} +- {out['std']:.1f} sampled actions (the protocol; paper convention; "
+        f"team return {out['team_mean']:.1f} +- {out['team_std']:.1f}), "
+        f"{out['deterministic_mean']:.1f} +- {out['deterministic_std']:.1f} most likely actions"
     )
     print(line)
     if "random" in out:

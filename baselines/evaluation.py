@@ -3,8 +3,14 @@
 Protocol (the paper's, after Colas et al. and Henderson et al., scaled to the budget): every
 ``E`` training episodes, run ``M`` evaluation episodes with the current policy; the final metric
 is the mean over the last ten evaluations. Here every evaluation replays the same ``M`` start
-states (arena ``j`` seeded ``eval_seed + j``), so evaluations differ only by the policy, and
-actions are the policy's most likely ones (``deterministic=True``).
+states (arena ``j`` seeded ``eval_seed + j``), so evaluations differ only by the policy.
+
+Each evaluation plays the episodes twice. **Stochastic** (the protocol's metric, the tables'):
+actions sampled from the policy, the PPO counterpart of PIC's evaluation with its exploration
+noise on (``maddpg/eval.py``: ``select_action(..., action_noise=True)``); the samples come from a
+torch generator seeded per evaluation, so they neither depend on nor disturb training's random
+stream. **Deterministic**: the policy's most likely actions, kept beside it (``deterministic_*``
+fields); an argmax policy can stay the same for many evaluations while the sampled one learns.
 
 Reward convention: vmpe gives every agent the team reward each step. The paper's code base
 (PIC, ``maddpg/eval.py``) sums the shared reward over agents and steps, so an episode's reward
@@ -14,13 +20,13 @@ the team return (the sum over steps of the team reward, counted once) is kept be
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
+import torch
 from stable_baselines3.common.vec_env import VecEnv
-
-from baselines.config import EPISODE_STEPS
 
 ActFn = Callable[[Any], np.ndarray]
 """A policy: batched slot observations -> one action per slot."""
@@ -34,25 +40,55 @@ def paper_reward(team_return: np.ndarray | float, n_agents: int) -> np.ndarray |
 def team_returns(act: ActFn, venv: VecEnv, n_agents: int, seed: int) -> np.ndarray:
     """One episode per arena of ``venv``: the team return of each, shape ``(arenas,)``.
 
-    ``venv`` is seeded with ``seed`` (arena ``j`` gets ``seed + j``) and reset, then stepped for
-    one episode; the team reward is read from each arena's first slot.
+    ``venv`` is seeded with ``seed`` (arena ``j`` gets ``seed + j``) and reset, then stepped
+    until its episodes end (all arenas end together); the team reward is read from each arena's
+    first slot.
     """
     venv.seed(seed)
     obs = venv.reset()
     total = np.zeros(venv.num_envs // n_agents)
-    for _ in range(EPISODE_STEPS):
-        obs, rewards, _, _ = venv.step(act(obs))
+    while True:
+        obs, rewards, dones, _ = venv.step(act(obs))
         total += rewards[::n_agents]
-    return total
+        if dones.all():
+            return total
 
 
-def model_act(model: Any) -> ActFn:
-    """The most likely actions of an SB3 model."""
+def model_act(model: Any, deterministic: bool = True) -> ActFn:
+    """The actions of an SB3 model: its most likely ones, or samples (``deterministic=False``;
+    wrap the episodes in :func:`sampling_seed` to make them reproducible)."""
 
     def act(obs: Any) -> np.ndarray:
-        return model.predict(obs, deterministic=True)[0]
+        return model.predict(obs, deterministic=deterministic)[0]
 
     return act
+
+
+@contextmanager
+def sampling_seed(seed: int, device: torch.device | str = "cpu") -> Iterator[None]:
+    """Torch's random state seeded with ``seed`` inside, restored after: sampled evaluation
+    actions that are reproducible and leave training's random stream as it was."""
+    device = torch.device(device)
+    devices = [device.index or 0] if device.type == "cuda" else []
+    with torch.random.fork_rng(devices=devices):
+        torch.manual_seed(seed)
+        yield
+
+
+def evaluate_policy(model: Any, venv: VecEnv, n_agents: int, seed: int) -> dict[str, Any]:
+    """Both evaluations of ``model`` on the episodes of ``seed``: the stochastic summary (the
+    protocol's ``mean``, ``std``, ``team_mean``, ``team_std``) and the deterministic one under
+    ``deterministic_*`` keys, plus the stochastic per-episode team returns (``team``)."""
+    with sampling_seed(seed, model.device):
+        sampled = team_returns(model_act(model, deterministic=False), venv, n_agents, seed)
+    likeliest = team_returns(model_act(model), venv, n_agents, seed)
+    deterministic = summarize(likeliest, n_agents)
+    return {
+        **summarize(sampled, n_agents),
+        **{f"deterministic_{k}": v for k, v in deterministic.items()},
+        "team": sampled,
+        "deterministic_team": likeliest,
+    }
 
 
 def random_act(num_slots: int, n_actions: int, seed: int) -> ActFn:

@@ -7,7 +7,6 @@ from pathlib import Path
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
-from baselines.config import EPISODE_STEPS
 from baselines.evaluation import ActFn
 from baselines.representations import TrackletVecEnv
 from wrappers import draw_tracks, save_gif
@@ -41,9 +40,9 @@ def record_gif(
     venv.seed(seed)
     obs = venv.reset()
     frames = [_frame(venv, agent, scale)]
-    for step in range(EPISODE_STEPS):
-        obs, _, _, _ = venv.step(act(obs))
-        if step == EPISODE_STEPS - 1:
+    while True:
+        obs, _, dones, _ = venv.step(act(obs))
+        if dones.any():
             break  # the env has reset itself; the last frame is the terminal one
         frames.append(_frame(venv, agent, scale))
     return save_gif(path, frames, fps=10.0)

@@ -68,7 +68,14 @@ def curve_png(results: dict[str, Any], random_mean: float, path: Path) -> Path:
     y = [e["mean"] for e in evals]
     lo = [e["mean"] - e["std"] for e in evals]
     hi = [e["mean"] + e["std"] for e in evals]
-    ax.plot(x, y, marker="o", ms=3, label="Tracklets+GCN (PPO)")
+    ax.plot(x, y, marker="o", ms=3, label="Tracklets+GCN (PPO), sampled actions")
+    ax.plot(
+        x,
+        [e["deterministic_mean"] for e in evals],
+        ls=":",
+        color="C0",
+        label="most likely actions",
+    )
     ax.fill_between(x, lo, hi, alpha=0.2)
     ax.axhline(random_mean, color="grey", ls="--", label="random policy")
     ax.set_xlabel("agent-steps")
@@ -111,7 +118,11 @@ def main_job(a: MainJobArgs) -> dict[str, Any]:
     one.close()
     curve_png(results, ev["random"]["mean"], out / "curve.png")
     summary = {
-        "trained": {k: ev[k] for k in ("mean", "std", "team_mean", "team_std")},
+        "trained": {
+            k: ev[k]
+            for k in ("mean", "std", "team_mean", "team_std")
+            for k in (k, f"deterministic_{k}")
+        },
         "random": ev["random"],
         "episodes": a.episodes,
         "final_metric": results["final_metric"],
@@ -155,7 +166,8 @@ def main(argv: list[str] | None = None) -> int:
         f"Tracklets+GCN, navigation N=3, {s['agent_steps']} agent-steps in "
         f"{s['wall_time_s']:.0f} s: trained {t['mean']:.1f} ± {t['std']:.1f} vs random "
         f"{r['mean']:.1f} ± {r['std']:.1f} over the same {s['episodes']} episodes "
-        f"(higher is better)"
+        f"(higher is better; sampled actions, the protocol; most likely actions: "
+        f"{t['deterministic_mean']:.1f} ± {t['deterministic_std']:.1f})"
     )
     print(
         f"curve: {s['files']['curve.png']}; GIFs: {s['files']['trained.gif']}, "

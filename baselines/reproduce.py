@@ -34,7 +34,6 @@ import numpy as np
 from baselines.config import (
     BASELINES,
     DEVICES,
-    EPISODE_STEPS,
     REFERENCES,
     TASKS,
     PPOConfig,
@@ -302,8 +301,9 @@ def estimate_hours(runs: list[TrainArgs], rates: dict[str, float]) -> list[float
     hours = []
     for args in runs:
         rate = rates.get(f"{args.repr}+{args.arch} N={args.agents}")
-        steps = args.total_timesteps() + args.evaluations * args.eval_episodes * (
-            EPISODE_STEPS * args.agents
+        # Every evaluation plays each episode twice: sampled and most likely actions.
+        steps = args.total_timesteps() + 2 * args.evaluations * args.eval_episodes * (
+            args.episode_steps * args.agents
         )
         hours.append(float("nan") if rate is None else steps / rate / 3600)
     return hours

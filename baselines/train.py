@@ -41,7 +41,6 @@ from baselines.checkpoints import (
 from baselines.config import (
     ARCHS,
     DEVICES,
-    EPISODE_STEPS,
     REPRS,
     TASKS,
     PPOConfig,
@@ -52,7 +51,7 @@ from baselines.config import (
     to_dict,
 )
 from baselines.envs import make_vmpe_vec_env
-from baselines.evaluation import final_metric, model_act, summarize, team_returns
+from baselines.evaluation import evaluate_policy, final_metric
 from baselines.policies import make_model
 from baselines.results import command_line, read_json, versions, write_csv, write_json
 from wrappers.graph import UNSEEN_MODES
@@ -62,8 +61,13 @@ EVAL_SEED = 10_000
 
 REWARD_CONVENTION = (
     "mean over evaluation episodes of the episode reward as the paper reports it: the shared "
-    "team reward summed over the 25 steps and over the N agents (N x the team return, as PIC's "
-    "maddpg/eval.py sums reward_n); team_* fields count the team reward once"
+    "team reward summed over the episode's steps and over the N agents (N x the team return, as "
+    "PIC's maddpg/eval.py sums reward_n); team_* fields count the team reward once"
+)
+
+EVAL_POLICY = (
+    "stochastic: actions sampled from the policy (PIC evaluates with its exploration noise on); "
+    "deterministic_* fields: the same episodes with the most likely actions"
 )
 
 
@@ -109,7 +113,7 @@ class ProtocolCallback(BaseCallback):
 
     def episodes(self) -> int:
         """Training episodes finished so far (all arenas' episodes)."""
-        return self.num_timesteps // (self.args.agents * EPISODE_STEPS)
+        return self.num_timesteps // (self.args.agents * self.args.episode_steps)
 
     def state(self) -> dict[str, Any]:
         """What ``--resume`` needs to continue the protocol."""
@@ -126,18 +130,19 @@ class ProtocolCallback(BaseCallback):
         """Run the evaluation episodes now and record them."""
         t0 = time.perf_counter()
         seed = EVAL_SEED + 1000 * self.args.seed
-        team = team_returns(model_act(self.model), self.eval_env, self.args.agents, seed)
+        stats = evaluate_policy(self.model, self.eval_env, self.args.agents, seed)
         self.eval_time += time.perf_counter() - t0
         row = {
             "evaluation": len(self.evaluations) + 1,
             "train_episodes": self.episodes(),
             "agent_steps": int(self.num_timesteps),
             "wall_time_s": round(self.wall_time(), 3),
-            **summarize(team, self.args.agents),
+            **{k: v for k, v in stats.items() if not k.endswith("team")},
         }
         self.evaluations.append(row)
         self.logger.record("eval/mean_reward", row["mean"])
         self.logger.record("eval/team_return", row["team_mean"])
+        self.logger.record("eval/deterministic_mean_reward", row["deterministic_mean"])
         self.logger.record("eval/final_metric", final_metric(self.evaluations))
         return row
 
@@ -197,7 +202,9 @@ def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: 
         "status": status,
         "final_metric": final_metric(cb.evaluations),
         "final_metric_team": final_metric(cb.evaluations, "team_mean"),
+        "final_metric_deterministic": final_metric(cb.evaluations, "deterministic_mean"),
         "final_metric_note": "mean of the last ten evaluations (the paper's protocol)",
+        "eval_policy": EVAL_POLICY,
         "reward_convention": REWARD_CONVENTION,
         "agent_steps": steps,
         "train_episodes": cb.episodes(),

@@ -1,4 +1,4 @@
-"""How much better than random can a team do on cooperative push in 25 steps?
+"""How much better than random can a team do on cooperative push in one episode (50 steps)?
 
 Run: ``.venv/bin/python scripts/push_scripted_policy.py [--episodes 100] [--agents 3]``.
 
@@ -6,7 +6,7 @@ A hand-written policy that sees the true positions: each agent heads for the poi
 the ball (on the far side from the target), going around the ball when it is on the wrong side,
 and pushes towards the target once it is there. It and a uniformly random policy play the same
 episodes (``reset(seed=e)`` for ``e`` in ``0 .. episodes - 1``). Printed: the episode reward in
-the paper's convention (the team reward summed over the 25 steps and over the N agents), mean
+the paper's convention (the team reward summed over the episode's steps and over the N agents), mean
 and std over episodes, and the ball's distance to the target at the start and at the end.
 """
 
