@@ -40,9 +40,9 @@ def group(results: Iterable[dict[str, Any]]) -> dict[tuple[str, str, int, float]
     return out
 
 
-def seed_stats(runs: list[dict[str, Any]]) -> tuple[float, float]:
-    """Mean and std over seeds of the final metric."""
-    finals = np.array([r["final_metric"] for r in runs], dtype=np.float64)
+def seed_stats(runs: list[dict[str, Any]], metric: str = "final_metric") -> tuple[float, float]:
+    """Mean and std over seeds of the final metric (``nan`` where a run lacks ``metric``)."""
+    finals = np.array([r.get(metric, np.nan) for r in runs], dtype=np.float64)
     return float(finals.mean()), float(finals.std())
 
 
@@ -50,11 +50,15 @@ Reference = dict[tuple[str, int], tuple[float, float]]
 """``{(task, N): (mean, std over seeds)}`` of the random policy."""
 
 
-def table1(results: list[dict[str, Any]], reference: Reference | None = None) -> str:
+def table1(
+    results: list[dict[str, Any]],
+    reference: Reference | None = None,
+    metric: str = "final_metric",
+) -> str:
     """Table I layout: rows = baselines, columns = (task, N); each cell ours, then the paper's.
 
     Reference runs (``REFERENCES``, e.g. State+MLP) and ``reference``, the random policy's
-    figures, are the last rows (the paper has neither).
+    figures, are the last rows (the paper has neither). ``metric``: the runs' field to show.
     """
     groups = group(results)
     head = ["Inter. Rep.", "Arch."]
@@ -72,7 +76,7 @@ def table1(results: list[dict[str, Any]], reference: Reference | None = None) ->
         speeds = []
         for (task, n), runs in zip(TABLE1_COLUMNS, runs_by_cell, strict=True):
             paper = _fmt(*paper_row[(task, n)]) if paper_row else "—"
-            ours = _fmt(*seed_stats(runs)) if runs else "—"
+            ours = _fmt(*seed_stats(runs, metric)) if runs else "—"
             cells.append(f"**{ours}** / {paper}" if runs and paper_row else f"{ours} / {paper}")
             speeds += [r["agent_steps_per_s"] for r in runs]
         cells.append(f"{np.mean(speeds):,.0f}" if speeds else "—")

@@ -3,17 +3,19 @@
 Examples::
 
     python -m baselines.reproduce --tier smoke --out runs/smoke     # seconds: CI-sized check
-    python -m baselines.reproduce --out runs/reproduce              # the cpu tier, ~2 h, 2 cores
-    python -m baselines.reproduce --tier large --jobs 8 --out runs/large
+    python -m baselines.reproduce --tier paper --out docs/results/paper --plan   # its cost
+    python -m baselines.reproduce --tier paper --out docs/results/paper          # resumes
+    python -m baselines.reproduce --tier paper --out docs/results/paper --report-only
 
 Writes ``results.md`` (Table I and II layouts, ours beside the paper's numbers, training
-throughput per representation, the acceptance checks, the command, commit, machine and wall
-time), ``curves.png`` (evaluation reward vs agent-steps, mean over seeds with the min-max band)
-and ``summary.json`` into ``--out``; every run has its own directory under ``--out/runs``.
-Finished runs are skipped when the command is repeated, so an interrupted study resumes.
-Every representation gets the same agent-step budget and the same PPO hyperparameters.
-The cpu tier takes about 2 h on 2 cores, two runs at a time, most of it in the CNN runs (its
-timings: docs/results/cpu_tier/README.md).
+throughput per representation, the acceptance checks, the commands, commits, machines and wall
+times of the runs), ``curves.png`` (evaluation reward vs agent-steps, mean over seeds with the
+min-max band), ``random_policy.json`` and ``summary.json`` into ``--out``; every run has its own
+directory under ``--out/runs``. Each run's record (``results.json``, ``evaluations.csv``) is
+complete when the run finishes; finished runs are skipped when the command is repeated, so a
+study resumes from its records alone (checkpoints are not needed), and ``--report-only``
+rebuilds the report from the records, byte for byte. Every representation gets the same
+agent-step budget and the same PPO hyperparameters.
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ import numpy as np
 from baselines.config import (
     BASELINES,
     DEVICES,
+    PAIRS,
     REFERENCES,
     TASKS,
     PPOConfig,
@@ -45,7 +48,7 @@ from baselines.config import (
 from baselines.envs import make_vmpe_vec_env
 from baselines.evaluation import paper_reward, random_act, team_returns
 from baselines.report import claims, curves_png, table1, table2, unseen_of
-from baselines.results import command_line, read_json, versions, write_json
+from baselines.results import read_json, versions, write_json
 
 
 @dataclass(frozen=True)
@@ -83,6 +86,8 @@ class Tier:
 
 
 N3 = (("navigation", 3), ("prey_predator", 3), ("push", 3))
+TABLE2_ROWS = (("navigation", 3), ("prey_predator", 6), ("push", 3))
+"""The paper's Table II rows."""
 TIERS: dict[str, Tier] = {
     "smoke": Tier(
         "smoke",
@@ -104,14 +109,14 @@ TIERS: dict[str, Tier] = {
         eval_episodes=20,
         dropout_cells=(("navigation", 3),),
     ),
-    "table1": Tier(
-        "table1",
+    "paper": Tier(
+        "paper",
         cells=(*N3, ("navigation", 6), ("prey_predator", 6), ("push", 6)),
         seeds=(0, 1, 2),
         timesteps=1_000_000,
         evaluations=40,
         eval_episodes=20,
-        dropout_cells=(),
+        dropout_cells=TABLE2_ROWS,
     ),
     "large": Tier(
         "large",
@@ -120,11 +125,12 @@ TIERS: dict[str, Tier] = {
         timesteps=3_000_000,
         evaluations=60,
         eval_episodes=100,
-        dropout_cells=(("navigation", 3), ("prey_predator", 6), ("push", 3)),
+        dropout_cells=TABLE2_ROWS,
     ),
 }
-"""The tiers: ``smoke`` (seconds), ``cpu`` (default, ~2 h on 2 cores), ``table1`` (all six
-columns of Table I at 1M agent-steps, 3 seeds), ``large`` (a cluster)."""
+"""The tiers: ``smoke`` (seconds), ``cpu`` (the N = 3 columns at 300k agent-steps), ``paper``
+(all six columns of Table I and the three rows of Table II at 1M agent-steps, 3 seeds),
+``large`` (a cluster)."""
 
 
 def plan(tier: Tier, out: Path) -> list[TrainArgs]:
@@ -214,46 +220,87 @@ def reproduce(
     log: Any = sys.stdout,
     report_only: bool = False,
     device: str = "auto",
+    only: tuple[str, ...] | None = None,
+    command: str | None = None,
 ) -> dict[str, Any]:
-    """Run (or reuse) every run of ``tier``, then write the tables, the figure and a summary.
+    """Train every run of ``tier`` that has no finished record in ``out``, then write the
+    tables, the figure and a summary of every finished run.
 
-    ``report_only``: train nothing; report the runs that have already finished. Runs go to
-    ``device``; each of the ``jobs`` parallel runs updates on its share of the cores.
+    ``report_only``: train nothing. ``only``: train only the runs of these baselines (the
+    paper's names, e.g. ``Tracklets+GCN``); the report still shows every finished run. Runs go
+    to ``device``; each of the ``jobs`` parallel runs updates on its share of the cores.
+    ``command`` is the command line the report names (default: the tier's).
     """
     out.mkdir(parents=True, exist_ok=True)
-    started = time.perf_counter()
     threads = max(1, available_cores() // jobs)
     runs = [dataclasses.replace(args, device=device, threads=threads) for args in plan(tier, out)]
-    results: list[dict[str, Any]] = []
+    records: dict[str, dict[str, Any]] = {}
     todo = []
     for args in runs:
         done = finished(args)
         if done is not None:
-            results.append(done)
-        else:
+            records[args.out] = done
+        elif not report_only and (only is None or args.baseline in only):
             todo.append(args)
-    if report_only:
-        print(f"{tier.name} tier: reporting {len(results)} finished of {len(runs)} runs", file=log)
-        todo = []
-    print(f"{tier.name} tier: {len(runs)} runs, {len(todo)} to train, {jobs} at a time", file=log)
+    print(
+        f"{tier.name} tier: {len(runs)} runs, {len(records)} finished, {len(todo)} to train, "
+        f"{jobs} at a time",
+        file=log,
+    )
+    started = time.perf_counter()
     if jobs <= 1:
         for i, args in enumerate(todo, 1):
-            results.append(run_one(to_dict(args)))
-            _progress(log, i, len(todo), results[-1])
+            records[args.out] = run_one(to_dict(args))
+            _progress(log, i, len(todo), records[args.out])
     else:
         ctx = multiprocessing.get_context("spawn")
         with cf.ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-            futures = [pool.submit(run_one, to_dict(a)) for a in todo]
+            futures = {pool.submit(run_one, to_dict(a)): a.out for a in todo}
             for i, fut in enumerate(cf.as_completed(futures), 1):
-                results.append(fut.result())
-                _progress(log, i, len(todo), results[-1])
+                records[futures[fut]] = fut.result()
+                _progress(log, i, len(todo), records[futures[fut]])
+    results = [records[args.out] for args in runs if args.out in records]  # in plan order
+    summary = write_report(tier, out, results, len(runs), command)
     wall = time.perf_counter() - started
-    summary = write_report(tier, out, results, wall)
     print(f"wrote {out / 'results.md'} and {out / 'curves.png'} ({wall:.0f} s)", file=log)
     return summary
 
 
-def random_reference(tier: Tier, repeats: int = 10) -> dict[tuple[str, int], tuple[float, float]]:
+RANDOM_REPEATS = 10
+"""Evaluations of the random policy per seed (like the final metric's ten evaluations)."""
+
+
+def random_reference_record(tier: Tier, out: Path) -> dict[tuple[str, int], tuple[float, float]]:
+    """The random policy on each Table I cell of ``tier``, read from ``out/random_policy.json``
+    where it was measured with the same seeds and episodes, else measured now and added there
+    (so that a report is rebuilt from the records alone)."""
+    path = out / "random_policy.json"
+    record = read_json(path) if path.exists() else {}
+    protocol = {
+        "seeds": list(tier.seeds),
+        "eval_episodes": tier.eval_episodes,
+        "repeats": RANDOM_REPEATS,
+    }
+    missing = [
+        (task, n)
+        for task, n in tier.cells
+        if {k: record.get(f"{task} N={n}", {}).get(k) for k in protocol} != protocol
+    ]
+    if missing:
+        measured = random_reference(dataclasses.replace(tier, cells=tuple(missing)))
+        commit = versions()["commit"]
+        for (task, n), (mean, std) in measured.items():
+            record[f"{task} N={n}"] = {"mean": mean, "std": std, **protocol, "commit": commit}
+        write_json(path, dict(sorted(record.items())))
+    return {
+        (task, n): (record[f"{task} N={n}"]["mean"], record[f"{task} N={n}"]["std"])
+        for task, n in tier.cells
+    }
+
+
+def random_reference(
+    tier: Tier, repeats: int = RANDOM_REPEATS
+) -> dict[tuple[str, int], tuple[float, float]]:
     """The random policy on each Table I cell of ``tier``, by the runs' evaluation protocol.
 
     For each seed ``s``: ``repeats`` evaluations of uniformly random actions (generator seeds
@@ -345,25 +392,43 @@ def _progress(log: Any, i: int, total: int, r: dict[str, Any]) -> None:
 
 
 def write_report(
-    tier: Tier, out: Path, results: list[dict[str, Any]], wall: float
+    tier: Tier,
+    out: Path,
+    results: list[dict[str, Any]],
+    planned: int | None = None,
+    command: str | None = None,
 ) -> dict[str, Any]:
-    """``results.md``, ``curves.png`` and ``summary.json`` of a finished study."""
-    v = versions()
-    reference = random_reference(tier)
+    """``results.md``, ``curves.png`` and ``summary.json`` of the finished runs ``results``.
+
+    Everything in them comes from the runs' records and ``random_policy.json``, so the same
+    records give the same files, byte for byte, on any machine and at any later commit.
+    """
+    reference = random_reference_record(tier, out)
     curves_png(results, out / "curves.png", reference)
     first = results[0] if results else {}
+    command = command or f"python -m baselines.reproduce --tier {tier.name} --out {out}"
+    commits = _counts(r.get("versions", {}).get("commit", "unknown") for r in results)
+    machines = _counts(
+        f"{r['versions']['machine']} ({r['versions']['processor']}), torch {r['versions']['torch']}"
+        for r in results
+        if "versions" in r
+    )
+    wall = sum(r["wall_time_s"] for r in results)
+    planned = len(results) if planned is None else planned
     lines = [
         f"# VMPE baselines: {tier.name} tier",
         "",
-        f"- command: `{command_line()}`",
-        f"- commit: `{v['commit']}`",
-        f"- machine: {v['machine']} ({v['processor']}); torch {v['torch']}, "
-        f"stable-baselines3 {v['stable-baselines3']}, python {v['python']}",
-        f"- wall time of this invocation: {wall:.0f} s = {wall / 60:.1f} min for {len(results)} "
-        f"runs (runs finished by an earlier invocation are reused, not timed)",
+        f"- runs finished: {len(results)} of {planned}; train the missing ones with "
+        f"`{command}`, rebuild this report from the records with `{command} --report-only`",
+        f"- commits of the runs: {commits or '—'}",
+        f"- machines of the runs: {machines or '—'}",
+        f"- wall time of the runs, summed: {wall / 3600:.1f} h (each run's command, commit, "
+        f"machine and wall time are in its record, runs/NAME/results.json)",
         f"- budget: {tier.timesteps:,} agent-steps per run (every representation), seeds "
         f"{list(tier.seeds)}, {tier.evaluations} evaluations of {tier.eval_episodes} episodes "
         f"per run; final metric = mean of the last ten evaluations; ± = std over seeds",
+        "- evaluation: actions sampled from the policy, as PIC evaluates with its exploration "
+        "noise on; the same episodes with the most likely actions are in the last table",
         f"- reward: {first.get('reward_convention', '')}",
         "- the paper trained MADDPG for 60,000 episodes; ours is parameter-shared PPO with "
         "one set of hyperparameters for all representations: " + _ppo_text(tier.ppo),
@@ -373,7 +438,7 @@ def write_report(
         table1(results, reference),
         "",
         "The random-policy row: uniformly random actions on the same evaluation episodes "
-        "(ten repeats per seed, like the final metric's ten evaluations).",
+        f"({RANDOM_REPEATS} repeats per seed, like the final metric's ten evaluations).",
         "",
         "## Table II layout: Tracklets+GCN vs detection drop rate, ours / paper",
         "",
@@ -383,9 +448,13 @@ def write_report(
         "and position (the seen flag is 0).",
         "",
         *_blank_table(results, tier),
-        "## Checks of issue 5",
+        "## Checks",
         "",
         *(claims(results, reference) or ["- no comparable runs"]),
+        "",
+        "## Table I layout, most likely actions (deterministic evaluation), ours / paper",
+        "",
+        table1(results, None, metric="final_metric_deterministic"),
         "",
         "![training curves](curves.png)",
         "",
@@ -393,16 +462,18 @@ def write_report(
     (out / "results.md").write_text("\n".join(lines))
     summary = {
         "tier": tier.name,
-        "wall_time_s": round(wall, 1),
+        "runs_finished": len(results),
+        "runs_planned": planned,
+        "wall_time_of_runs_s": round(wall, 1),
         "random_policy": [
             {"task": task, "agents": n, "mean": m, "std": sd}
             for (task, n), (m, sd) in reference.items()
         ],
-        "versions": v,
-        "command": command_line(),
+        "commits": commits,
+        "command": command,
         "runs": [
             {
-                k: r[k]
+                k: r.get(k)
                 for k in (
                     "baseline",
                     "task",
@@ -411,6 +482,7 @@ def write_report(
                     "drop_rate",
                     "final_metric",
                     "final_metric_team",
+                    "final_metric_deterministic",
                     "agent_steps",
                     "agent_steps_per_s",
                     "wall_time_s",
@@ -422,6 +494,14 @@ def write_report(
     }
     write_json(out / "summary.json", summary)
     return summary
+
+
+def _counts(values: Any) -> str:
+    """``a (3 runs), b (1 run)`` of the distinct values, in sorted order."""
+    counted: dict[str, int] = {}
+    for v in values:
+        counted[v] = counted.get(v, 0) + 1
+    return ", ".join(f"`{v}` ({c} run{'s' if c > 1 else ''})" for v, c in sorted(counted.items()))
 
 
 def _blank_table(results: list[dict[str, Any]], tier: Tier) -> list[str]:
@@ -461,6 +541,15 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="run only these tasks' cells of the tier (default: all of them)",
     )
+    p.add_argument(
+        "--baselines",
+        nargs="+",
+        choices=tuple(PAIRS.values()),
+        default=None,
+        metavar="NAME",
+        help=f"train only these baselines' runs (of {', '.join(PAIRS.values())}); the report "
+        f"shows every finished run",
+    )
     p.add_argument("--device", choices=DEVICES, default="auto", help="auto: a GPU if any")
     p.add_argument(
         "--plan",
@@ -498,7 +587,18 @@ def main(argv: list[str] | None = None) -> int:
     if ns.plan:
         print_plan(tier, out, ns.jobs)
         return 0
-    reproduce(tier, out, ns.jobs, report_only=ns.report_only, device=ns.device)
+    command = f"python -m baselines.reproduce --tier {ns.tier} --out {out}"
+    command += f" --tasks {' '.join(ns.tasks)}" if ns.tasks else ""
+    only = tuple(ns.baselines) if ns.baselines else None
+    reproduce(
+        tier,
+        out,
+        ns.jobs,
+        report_only=ns.report_only,
+        device=ns.device,
+        only=only,
+        command=command,
+    )
     return 0
 
 

@@ -152,15 +152,16 @@ def test_finished_runs_from_before_a_new_field_are_reused(tmp_path: Path) -> Non
     assert finished(args) is None
 
 
-def test_plan_estimates_every_run_of_table1_from_the_measured_rates(tmp_path: Path) -> None:
+def test_plan_estimates_every_run_of_the_paper_tier(tmp_path: Path) -> None:
     import io
 
     from baselines.reproduce import TIERS, plan, print_plan
 
     log = io.StringIO()
-    hours = print_plan(TIERS["table1"], tmp_path, jobs=1, log=log)
+    hours = print_plan(TIERS["paper"], tmp_path, jobs=1, log=log)
     lines = log.getvalue().splitlines()
-    assert len(lines) == len(plan(TIERS["table1"], tmp_path)) + 2 == 92
+    # Table I: 6 columns x 5 pairs x 3 seeds; Table II: 3 rows x (3 rates kept + 4 blank) x 3
+    assert len(lines) == len(plan(TIERS["paper"], tmp_path)) + 2 == 90 + 63 + 2
     assert "left out" not in lines[-1]  # every representation and team size was measured
     assert 0 < hours < float("inf")
     assert all(line.strip().endswith(" min") for line in lines[1:-1])
