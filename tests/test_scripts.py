@@ -99,3 +99,17 @@ def test_training_benchmark_prints_its_table() -> None:
     )
     assert [r[0] for r in rows] == ["State+MLP N=3"]
     assert float(rows[0][1].replace(",", "")) > 0 and float(rows[0][2]) > 0  # rate, RSS
+
+
+def test_random_levels_print_every_column_beside_the_paper() -> None:
+    rows = table_rows(run_script("scripts/random_levels.py", "--episodes", "4"))
+    assert [r[0] for r in rows] == [
+        "Cooperative Navigation N=3",
+        "Cooperative Navigation N=6",
+        "Prey and Predator N=3",
+        "Prey and Predator N=6",
+        "Cooperative Push N=3",
+        "Cooperative Push N=6",
+    ]
+    assert rows[4][2] == "-349.5 / -352.9 / -345.4 / -217.6"
+    assert all(float(r[1].split(" ± ")[0]) < 0 for r in rows if "Prey" not in r[0])
