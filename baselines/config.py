@@ -188,6 +188,21 @@ class TrainArgs:
         return d
 
 
+def check_tracklet_options(representation: str, drop_rate: float, unseen: str) -> None:
+    """Raise ``ValueError`` when a tracklets-only option is set for another representation (the
+    one check behind both ``python -m baselines.train`` and ``make_vmpe_vec_env``)."""
+    if representation != "tracklets" and drop_rate:
+        raise ValueError(
+            f"drop_rate={drop_rate} (--drop-rate) drops detections, which only the tracklets "
+            f"representation has; remove it or use the tracklets representation (--repr tracklets)"
+        )
+    if representation != "tracklets" and unseen != "keep":
+        raise ValueError(
+            f"unseen={unseen!r} (--unseen) is a tracklets option; remove it or use the tracklets "
+            f"representation (--repr tracklets)"
+        )
+
+
 def check_args(args: TrainArgs) -> None:
     """Raise ``ValueError`` with what is allowed for an impossible combination of arguments."""
     if args.task not in TASKS:
@@ -203,18 +218,10 @@ def check_args(args: TrainArgs) -> None:
             f"tracklet graphs to the MLP or GCN and state vectors to the MLP. Allowed pairs: "
             f"{pairs}"
         )
-    if args.drop_rate and args.repr != "tracklets":
-        raise ValueError(
-            f"--drop-rate {args.drop_rate} drops detections, which only --repr tracklets has; "
-            f"remove --drop-rate or use --repr tracklets"
-        )
+    check_tracklet_options(args.repr, args.drop_rate, args.unseen)
     check_drop_rate("", args.drop_rate, "--drop-rate")
     if args.unseen not in UNSEEN_MODES:
         raise ValueError(f"--unseen must be one of {UNSEEN_MODES}, got {args.unseen!r}")
-    if args.unseen != "keep" and args.repr != "tracklets":
-        raise ValueError(
-            f"--unseen {args.unseen} is a tracklets option; remove --unseen or use --repr tracklets"
-        )
     if args.device not in DEVICES:
         raise ValueError(f"--device must be one of {DEVICES}, got {args.device!r}")
     if args.threads < 0:

@@ -23,7 +23,7 @@ from supersuit import concat_vec_envs_v1, pettingzoo_env_to_vec_env_v1
 from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
 
 import vmpe
-from baselines.config import REPRS, TASKS
+from baselines.config import REPRS, TASKS, check_tracklet_options
 from baselines.representations import PixelsVecEnv, SegmentationVecEnv, StateVecEnv, TrackletVecEnv
 from wrappers.base import ObservationWrapperBase
 from wrappers.image_source import ImageSource, check_image_source, grab_image
@@ -65,16 +65,7 @@ def make_vmpe_vec_env(
     """
     if representation not in REPRS:
         raise ValueError(f"unknown representation {representation!r}; allowed: {REPRS}")
-    if representation != "tracklets" and drop_rate:
-        raise ValueError(
-            f"drop_rate={drop_rate} drops detections, which only the tracklets representation "
-            f"has; use representation='tracklets' or drop_rate=0"
-        )
-    if representation != "tracklets" and unseen != "keep":
-        raise ValueError(
-            f"unseen={unseen!r} is a tracklets option; use representation='tracklets' or "
-            f"unseen='keep'"
-        )
+    check_tracklet_options(representation, drop_rate, unseen)
     obs_type = "state" if representation == "state" else "rgb"
     base = vmpe.vector_env(
         task_module_name(task),

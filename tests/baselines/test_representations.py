@@ -120,7 +120,7 @@ def _assert_same(obs: dict, batch: dict, b: int) -> None:
 def test_drop_rate_and_unseen_need_tracklets() -> None:
     with pytest.raises(ValueError, match="tracklets"):
         make_vmpe_vec_env("navigation", 1, representation="pixels", drop_rate=0.1)
-    with pytest.raises(ValueError, match="unseen='blank' is a tracklets option"):
+    with pytest.raises(ValueError, match=r"unseen='blank' \(--unseen\) is a tracklets option"):
         make_vmpe_vec_env("navigation", 1, representation="segmentation", unseen="blank")
 
 

@@ -61,10 +61,10 @@ def test_resume_with_other_arguments_is_refused(tmp_path: Path) -> None:
     [
         ({"repr": "pixels", "arch": "gcn"}, "cannot be used with --arch gcn"),
         ({"repr": "tracklets", "arch": "cnn"}, "Allowed pairs"),
-        ({"repr": "segmentation", "arch": "cnn", "drop_rate": 0.1}, "only --repr tracklets"),
+        ({"repr": "segmentation", "arch": "cnn", "drop_rate": 0.1}, "only the tracklets"),
         ({"task": "prey_predator", "agents": 4}, "multiple of 3"),
         ({"repr": "state", "arch": "gcn"}, "state vectors to the MLP"),
-        ({"repr": "state", "arch": "mlp", "drop_rate": 0.2}, "only --repr tracklets"),
+        ({"repr": "state", "arch": "mlp", "drop_rate": 0.2}, "only the tracklets"),
         ({"repr": "pixels", "arch": "cnn", "unseen": "blank"}, "is a tracklets option"),
         ({"unseen": "zero"}, "--unseen must be one of"),
     ],
