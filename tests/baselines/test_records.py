@@ -81,3 +81,24 @@ def test_committed_studies_rebuild_from_their_records(
 
 def test_the_paper_study_is_committed() -> None:
     assert REPO / "docs" / "results" / "paper" in COMMITTED
+
+
+def table_block(markdown: str, heading: str) -> str:
+    """The Markdown table right under ``heading`` in ``markdown``."""
+    after = markdown.split(heading, 1)[1]
+    lines = [line for line in after.strip().splitlines()]
+    table = []
+    for line in lines:
+        if not line.startswith("|"):
+            break
+        table.append(line)
+    return "\n".join(table)
+
+
+def test_the_readme_shows_the_paper_studys_table_as_rebuilt() -> None:
+    results = (REPO / "docs" / "results" / "paper" / "results.md").read_text()
+    table = table_block(results, "## Table I layout: final metric, ours / paper")
+    assert table.count("\n") >= 6
+    assert table in (REPO / "README.md").read_text(), (
+        "README's Results table differs from docs/results/paper/results.md: copy it over"
+    )
