@@ -164,7 +164,7 @@ def curves_png(
     dropout = sorted({(task, n) for (_, task, n, rate) in groups if rate > 0.0})
     items = [(task, n, False) for task, n in panels] + [(task, n, True) for task, n in dropout]
     cols = min(3, max(1, len(items)))
-    rows = -(-len(items) // cols)
+    rows = max(1, -(-len(items) // cols))  # one empty panel when no run has finished
     fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 3.6 * rows), squeeze=False)
     for ax, (task, n, is_drop) in zip(axes.flat, items, strict=False):
         for (name, t, k, rate), runs in sorted(groups.items()):

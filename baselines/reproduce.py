@@ -60,6 +60,8 @@ class Tier:
         cells: ``(task, N)`` pairs of Table I to run.
         seeds: seeds per cell.
         timesteps: agent-steps per run (the same for every representation).
+        task_timesteps: a task's own budget where it needs another (still the same for every
+            representation of that task).
         evaluations: evaluations per run.
         eval_episodes: episodes per evaluation.
         dropout_cells: ``(task, N)`` pairs of the dropout study (Tracklets+GCN).
@@ -83,6 +85,16 @@ class Tier:
     dropout_unseen: tuple[str, ...] = ("keep", "blank")
     ppo: PPOConfig = field(default_factory=PPOConfig)
     references: bool = True
+    task_timesteps: dict[str, int] = field(default_factory=dict)
+
+    def budget(self, task: str) -> int:
+        """Agent-steps per run of ``task``."""
+        return self.task_timesteps.get(task, self.timesteps)
+
+    def budget_text(self) -> str:
+        """The budgets in words, for the report."""
+        extra = "".join(f"; {t}: {b:,}" for t, b in sorted(self.task_timesteps.items()))
+        return f"{self.timesteps:,} agent-steps per run{extra} (every representation alike)"
 
 
 N3 = (("navigation", 3), ("prey_predator", 3), ("push", 3))
@@ -117,6 +129,9 @@ TIERS: dict[str, Tier] = {
         evaluations=40,
         eval_episodes=20,
         dropout_cells=TABLE2_ROWS,
+        # At 1M even State+MLP stays within a spread of random on push (its 50-step episodes
+        # give a third of the episodes); at 3M it clearly learns (docs/results/paper/README.md).
+        task_timesteps={"push": 3_000_000},
     ),
     "large": Tier(
         "large",
@@ -172,7 +187,7 @@ def _args(
         agents=n,
         repr=rep,
         arch=arch,
-        timesteps=tier.timesteps,
+        timesteps=tier.budget(task),
         seed=seed,
         out=str(out / "runs" / f"{name}_s{seed}"),
         drop_rate=rate,
@@ -424,7 +439,7 @@ def write_report(
         f"- machines of the runs: {machines or '—'}",
         f"- wall time of the runs, summed: {wall / 3600:.1f} h (each run's command, commit, "
         f"machine and wall time are in its record, runs/NAME/results.json)",
-        f"- budget: {tier.timesteps:,} agent-steps per run (every representation), seeds "
+        f"- budget: {tier.budget_text()}, seeds "
         f"{list(tier.seeds)}, {tier.evaluations} evaluations of {tier.eval_episodes} episodes "
         f"per run; final metric = mean of the last ten evaluations; ± = std over seeds",
         "- evaluation: actions sampled from the policy, as PIC evaluates with its exploration "

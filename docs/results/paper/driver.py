@@ -1,0 +1,31 @@
+"""How the paper tier's records here were made: its Table I runs, one baseline and one cell at a
+time, in this order (the file the records call ``run_driver.py``, reformatted).
+
+Run from the repository root: ``SDL_VIDEODRIVER=dummy .venv/bin/python run_driver.py``, with
+this file copied there. It trains the same runs, with the same arguments and directories, as
+``python -m baselines.reproduce --tier paper --out docs/results/paper --tasks TASK --baselines
+NAME``, without that cell's Table II runs. The first order was push N = 3 (Tracklets+GCN, then
+State+MLP) at 1M agent-steps: those runs are docs/results/push_1m.
+"""
+
+import dataclasses
+import sys
+from pathlib import Path
+
+import baselines.reproduce as rp
+from baselines.reproduce import TIERS, reproduce
+
+rp.available_cores = lambda: 1  # updates on one thread: the machine is shared (how, not what)
+
+ORDER = [
+    ("navigation", 3, "Tracklets+GCN"),
+    ("navigation", 3, "State+MLP"),
+    ("navigation", 3, "Tracklets+MLP"),
+    ("prey_predator", 3, "Tracklets+GCN"),
+    ("prey_predator", 3, "State+MLP"),
+    ("prey_predator", 3, "Tracklets+MLP"),
+]
+out = Path("docs/results/paper")
+for task, n, name in ORDER:
+    tier = dataclasses.replace(TIERS["paper"], cells=((task, n),), dropout_cells=())
+    reproduce(tier, out, jobs=1, log=sys.stdout, only=(name,))
