@@ -45,6 +45,8 @@ class MainJobArgs:
         seed: training seed.
         episodes: evaluation episodes for the trained-vs-random comparison.
         device: ``auto``, ``cpu`` or ``cuda``.
+        threads: torch threads for the PPO updates (0: every core; 1 on a busy machine, where
+            a second thread waits for a core that other jobs hold).
     """
 
     timesteps: int = BUDGET
@@ -53,6 +55,7 @@ class MainJobArgs:
     seed: int = 0
     episodes: int = 100
     device: str = "auto"
+    threads: int = 0
 
 
 def curve_png(results: dict[str, Any], random_mean: float, path: Path) -> Path:
@@ -104,6 +107,7 @@ def main_job(a: MainJobArgs) -> dict[str, Any]:
         max_minutes=a.minutes,
         progress=sys.stderr.isatty(),
         device=a.device,
+        threads=a.threads,
     )
     results = run(train_args, resume=(out / "train" / "config.json").exists())
     ev = evaluate(
@@ -149,6 +153,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=d.seed)
     p.add_argument("--episodes", type=int, default=d.episodes)
     p.add_argument("--device", choices=DEVICES, default=d.device, help="auto: a GPU if any")
+    p.add_argument(
+        "--threads", type=int, default=d.threads, help="torch threads for updates (0: all cores)"
+    )
     ns = p.parse_args(argv)
     if ns.minutes < 0 or ns.timesteps < 1:
         print(
@@ -157,7 +164,11 @@ def main(argv: list[str] | None = None) -> int:
         )
         return 2
     try:
-        s = main_job(MainJobArgs(ns.timesteps, ns.minutes, ns.out, ns.seed, ns.episodes, ns.device))
+        s = main_job(
+            MainJobArgs(
+                ns.timesteps, ns.minutes, ns.out, ns.seed, ns.episodes, ns.device, ns.threads
+            )
+        )
     except (ValueError, FileExistsError) as err:
         print(f"baselines.main_job: error: {err}", file=sys.stderr)
         return 2
