@@ -5,7 +5,8 @@ Command lines: ``python -m baselines.train`` (one run), ``python -m baselines.ev
 and II layouts, tiers ``smoke``, ``cpu``, ``large``) and ``python -m baselines.main_job``
 (a few minutes of Tracklets+GCN, its curve and GIFs vs a random policy).
 
-Modules: ``extractors`` (GCN, tracklet MLP, small CNN, vector MLP), ``representations``
+Modules: ``networks`` (GCN, tracklet MLP, small CNN, vector MLP as plain torch modules),
+``extractors`` (those as SB3 features extractors), ``representations``
 (batched pixels, segmentation, tracklets over ``vmpe.vector_env``, and the ground-truth state
 vectors as a reference), ``envs`` (construction, and the
 generic PettingZoo path through SuperSuit), ``config`` (arguments and the shared PPO
@@ -30,7 +31,7 @@ _HOMES = {
     "make_pettingzoo_vec_env": "envs",
     "make_vmpe_vec_env": "envs",
     "GCNExtractor": "extractors",
-    "GCNLayer": "extractors",
+    "GCNLayer": "networks",
     "SmallCNN": "extractors",
     "TrackletMLPExtractor": "extractors",
     "VectorMLPExtractor": "extractors",

@@ -1,12 +1,17 @@
 """Features extractors (SB3's ``BaseFeaturesExtractor`` contract) for the four baselines.
 
+Each wraps one network of ``baselines.networks`` (plain torch, shared with the RLlib engine) as
+its ``core``, so SB3 and RLlib train the same network:
+
 - :class:`GCNExtractor`: the paper's graph network over an agent's K + 1 tracklet nodes
-  (Tracklets+GCN).
-- :class:`TrackletMLPExtractor`: the same observation flattened into an MLP (Tracklets+MLP).
+  (Tracklets+GCN), ``networks.TrackletGCN``.
+- :class:`TrackletMLPExtractor`: the same observation flattened into an MLP (Tracklets+MLP),
+  ``networks.TrackletMLP``.
 - :class:`SmallCNN`: one CNN for images, used unchanged for pixels (None+CNN) and for
   segmentation maps (Segmentation+CNN); only its number of input channels differs.
+  ``networks.ImageCNN``.
 - :class:`VectorMLPExtractor`: the MLP of :class:`TrackletMLPExtractor` on a flat vector (the
-  State+MLP reference on ground-truth state vectors).
+  State+MLP reference on ground-truth state vectors), ``networks.VectorMLP``.
 
 Tracklet observations are ``Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,)))``, the agent's own
 node first, as ``wrappers.SemanticTrackletWrapper(obs_format="dict")`` makes them.
@@ -14,73 +19,64 @@ node first, as ``wrappers.SemanticTrackletWrapper(obs_format="dict")`` makes the
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Sequence
+from typing import Any
 
 import torch
 from gymnasium import spaces
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from torch import nn
 
+from baselines.networks import (
+    GCNLayer,
+    ImageCNN,
+    TrackletGCN,
+    TrackletMLP,
+    VectorMLP,
+    complete_adjacency,
+)
 
-def _tracklet_shape(who: str, observation_space: spaces.Space) -> tuple[int, int]:
-    """``(K + 1, D)`` of a tracklet ``Dict`` space, or a ``TypeError`` naming what is allowed."""
-    ok = (
-        isinstance(observation_space, spaces.Dict)
-        and set(observation_space.spaces) == {"nodes", "mask"}
-        and len(observation_space["nodes"].shape) == 2
-        and observation_space["mask"].shape == observation_space["nodes"].shape[:1]
-    )
-    if not ok:
-        raise TypeError(
-            f"{who}: observation space must be Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,))) "
-            f"(wrappers.SemanticTrackletWrapper with obs_format='dict'), got {observation_space}"
-        )
-    rows, size = observation_space["nodes"].shape
-    return int(rows), int(size)
+__all__ = [
+    "GCNExtractor",
+    "GCNLayer",
+    "SmallCNN",
+    "TrackletMLPExtractor",
+    "VectorMLPExtractor",
+    "complete_adjacency",
+]
 
 
-class GCNLayer(nn.Module):
-    """One graph convolution of the paper: ``relu((A P W_other + P W_self) / (K + 1))``.
+class _CoreExtractor(BaseFeaturesExtractor):
+    """An SB3 extractor whose work is one torch network, ``core``.
 
-    ``A`` is the adjacency of the complete graph over the real nodes (no self loops: a node's
-    own term is ``P W_self``); padding nodes have no edges, so they never reach a real node.
-    The divisor is the constant number of node slots ``K + 1``, as in the paper.
-
-    Args:
-        in_features: node feature size of the input.
-        out_features: node feature size of the output.
+    Models saved before the networks moved to ``baselines.networks`` held the network's
+    parameters directly on the extractor (``features_extractor.layers...``); their state dicts
+    still load, renamed under ``core.``.
     """
 
-    def __init__(self, in_features: int, out_features: int) -> None:
-        super().__init__()
-        self.w_other = nn.Linear(in_features, out_features, bias=False)
-        self.w_self = nn.Linear(in_features, out_features, bias=True)
+    def __init__(self, observation_space: spaces.Space, core: nn.Module) -> None:
+        super().__init__(observation_space, features_dim=core.features_dim)
+        self.core = core
+        self._register_load_state_dict_pre_hook(_under_core)
 
-    def forward(self, nodes: torch.Tensor, adjacency: torch.Tensor) -> torch.Tensor:
-        """``nodes`` ``(B, K + 1, F_in)`` and ``adjacency`` ``(B, K + 1, K + 1)`` to new nodes."""
-        messages = torch.bmm(adjacency, self.w_other(nodes))
-        return torch.relu((messages + self.w_self(nodes)) / nodes.shape[1])
+    def forward(self, observations: Any) -> torch.Tensor:
+        return self.core(observations)
 
 
-def complete_adjacency(mask: torch.Tensor) -> torch.Tensor:
-    """``(B, K + 1, K + 1)`` adjacency of the complete graph over the nodes where ``mask`` is 1.
-
-    ``A[b, i, j] = mask[b, i] * mask[b, j]`` for ``i != j`` and 0 on the diagonal.
-    """
-    eye = torch.eye(mask.shape[1], dtype=mask.dtype, device=mask.device)
-    return mask[:, :, None] * mask[:, None, :] * (1.0 - eye)
+def _under_core(state_dict: dict[str, Any], prefix: str, *_: Any) -> None:
+    """Rename a pre-``core`` state dict's keys of this extractor (see :class:`_CoreExtractor`)."""
+    for key in [k for k in state_dict if k.startswith(prefix)]:
+        if not key.startswith(prefix + "core."):
+            state_dict[prefix + "core." + key[len(prefix) :]] = state_dict.pop(key)
 
 
-class GCNExtractor(BaseFeaturesExtractor):
-    """The paper's GCN: ``L`` graph convolutions, then a max-pool over the real nodes.
+class GCNExtractor(_CoreExtractor):
+    """The paper's GCN (``baselines.networks.TrackletGCN``) as an SB3 extractor.
 
     Policy and value share this extractor (SB3's default ``share_features_extractor=True``);
-    their heads are separate MLPs (``net_arch=dict(pi=[...], vf=[...])``). Every layer treats
-    all nodes alike, so the output is invariant to any permutation of the nodes (in particular
-    of the non-self nodes); the agent finds itself through the "self" role of its node.
-    Padding nodes (``mask == 0``) are cut out of the adjacency and of the pooling. An
-    observation with no real node at all gives zero features.
+    their heads are separate MLPs (``net_arch=dict(pi=[...], vf=[...])``). The output is
+    invariant to any permutation of the nodes; padding nodes (``mask == 0``) are cut out of the
+    adjacency and of the pooling; an observation with no real node gives zero features.
 
     Args:
         observation_space: ``Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,)))``.
@@ -88,30 +84,12 @@ class GCNExtractor(BaseFeaturesExtractor):
     """
 
     def __init__(self, observation_space: spaces.Dict, hidden: Sequence[int] = (128, 128)) -> None:
-        _, size = _tracklet_shape(type(self).__name__, observation_space)
-        hidden = tuple(int(h) for h in hidden)
-        if not hidden or min(hidden) < 1:
-            raise ValueError(f"GCNExtractor: hidden must be positive layer sizes, got {hidden!r}")
-        super().__init__(observation_space, features_dim=hidden[-1])
-        sizes = (size, *hidden)
-        self.layers = nn.ModuleList(GCNLayer(a, b) for a, b in itertools.pairwise(sizes))
-
-    def forward(self, observations: dict[str, torch.Tensor]) -> torch.Tensor:
-        mask = observations["mask"]
-        nodes = observations["nodes"] * mask[..., None]
-        adjacency = complete_adjacency(mask)
-        for layer in self.layers:
-            nodes = layer(nodes, adjacency)
-        real = mask[..., None] > 0.5
-        pooled = nodes.masked_fill(~real, float("-inf")).amax(dim=1)
-        return torch.where(real.any(dim=1), pooled, torch.zeros_like(pooled))
+        super().__init__(observation_space, TrackletGCN(observation_space, hidden, "GCNExtractor"))
 
 
-class TrackletMLPExtractor(BaseFeaturesExtractor):
-    """Tracklet nodes flattened (padding zeroed), with the mask appended, into an MLP.
-
-    The node order (own node first, then neighbours nearest first) becomes positions in the
-    input vector, so this extractor is not permutation invariant: the paper's Tracklets+MLP.
+class TrackletMLPExtractor(_CoreExtractor):
+    """Tracklet nodes flattened (padding zeroed), with the mask appended, into an MLP
+    (``baselines.networks.TrackletMLP``): the paper's Tracklets+MLP, not permutation invariant.
 
     Args:
         observation_space: ``Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,)))``.
@@ -119,31 +97,13 @@ class TrackletMLPExtractor(BaseFeaturesExtractor):
     """
 
     def __init__(self, observation_space: spaces.Dict, hidden: Sequence[int] = (128, 128)) -> None:
-        rows, size = _tracklet_shape(type(self).__name__, observation_space)
-        hidden = tuple(int(h) for h in hidden)
-        if not hidden or min(hidden) < 1:
-            raise ValueError(
-                f"TrackletMLPExtractor: hidden must be positive layer sizes, got {hidden!r}"
-            )
-        super().__init__(observation_space, features_dim=hidden[-1])
-        self.mlp = _mlp(rows * size + rows, hidden)
-
-    def forward(self, observations: dict[str, torch.Tensor]) -> torch.Tensor:
-        mask = observations["mask"]
-        nodes = (observations["nodes"] * mask[..., None]).flatten(1)
-        return self.mlp(torch.cat((nodes, mask), dim=1))
+        core = TrackletMLP(observation_space, hidden, "TrackletMLPExtractor")
+        super().__init__(observation_space, core)
 
 
-def _mlp(width: int, hidden: tuple[int, ...]) -> nn.Sequential:
-    layers: list[nn.Module] = []
-    for h in hidden:
-        layers += [nn.Linear(width, h), nn.ReLU()]
-        width = h
-    return nn.Sequential(*layers)
-
-
-class VectorMLPExtractor(BaseFeaturesExtractor):
-    """A flat vector into the same MLP as :class:`TrackletMLPExtractor` (State+MLP).
+class VectorMLPExtractor(_CoreExtractor):
+    """A flat vector into the same MLP as :class:`TrackletMLPExtractor` (State+MLP;
+    ``baselines.networks.VectorMLP``).
 
     Args:
         observation_space: ``Box((D,))``.
@@ -151,30 +111,15 @@ class VectorMLPExtractor(BaseFeaturesExtractor):
     """
 
     def __init__(self, observation_space: spaces.Box, hidden: Sequence[int] = (128, 128)) -> None:
-        if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 1:
-            raise TypeError(
-                f"VectorMLPExtractor: observation space must be a flat Box((D,)), got "
-                f"{observation_space}"
-            )
-        hidden = tuple(int(h) for h in hidden)
-        if not hidden or min(hidden) < 1:
-            raise ValueError(
-                f"VectorMLPExtractor: hidden must be positive layer sizes, got {hidden!r}"
-            )
-        super().__init__(observation_space, features_dim=hidden[-1])
-        self.mlp = _mlp(int(observation_space.shape[0]), hidden)
-
-    def forward(self, observations: torch.Tensor) -> torch.Tensor:
-        return self.mlp(observations)
+        core = VectorMLP(observation_space, hidden, "VectorMLPExtractor")
+        super().__init__(observation_space, core)
 
 
-class SmallCNN(BaseFeaturesExtractor):
-    """A CNN small enough for CPU training: two convolutions and one linear layer.
+class SmallCNN(_CoreExtractor):
+    """The small CNN of ``baselines.networks.ImageCNN`` as an SB3 extractor.
 
-    ``Conv(16, 4x4, stride 4) -> ReLU -> Conv(32, 3x3, stride 2) -> ReLU -> Linear(features_dim)
-    -> ReLU``. The first layer cuts 84 x 84 into 21 x 21 patches of 4 x 4 pixels, so every
-    entity (radius >= 2.5 px) covers at least one patch. Inputs are channel-first images that
-    SB3 has scaled to ``[0, 1]`` (uint8 ``Box(0, 255)`` spaces, ``normalize_images=True``).
+    Inputs are channel-first images that SB3 has scaled to ``[0, 1]`` (uint8 ``Box(0, 255)``
+    spaces, ``normalize_images=True``).
 
     Args:
         observation_space: ``Box((C, H, W))`` channel-first images, H and W >= 16.
@@ -182,31 +127,4 @@ class SmallCNN(BaseFeaturesExtractor):
     """
 
     def __init__(self, observation_space: spaces.Box, features_dim: int = 128) -> None:
-        if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 3:
-            raise TypeError(
-                f"SmallCNN: observation space must be a Box of channel-first images (C, H, W), "
-                f"got {observation_space}"
-            )
-        channels, height, width = observation_space.shape
-        if channels > min(height, width) or min(height, width) < 16:
-            raise TypeError(
-                f"SmallCNN: observation shape {observation_space.shape} is not channel-first "
-                f"(C, H, W) with H, W >= 16; transpose the images (C first)"
-            )
-        super().__init__(observation_space, features_dim=int(features_dim))
-        self.cnn = nn.Sequential(
-            nn.Conv2d(channels, 16, kernel_size=4, stride=4),
-            nn.ReLU(),
-            nn.Conv2d(16, 32, kernel_size=3, stride=2),
-            nn.ReLU(),
-            nn.Flatten(),
-        )
-        with torch.no_grad():
-            flat = self.cnn(torch.zeros(1, channels, height, width)).shape[1]
-        self.linear = nn.Sequential(nn.Linear(flat, int(features_dim)), nn.ReLU())
-
-    def forward(self, observations: torch.Tensor) -> torch.Tensor:
-        # Channels-last input takes the convolutions' faster CPU kernels: the same outputs,
-        # about 1.2x faster updates (docs/benchmarks.md, "Training throughput").
-        images = observations.contiguous(memory_format=torch.channels_last)
-        return self.linear(self.cnn(images))
+        super().__init__(observation_space, ImageCNN(observation_space, features_dim, "SmallCNN"))

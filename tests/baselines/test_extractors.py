@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 import torch
@@ -47,7 +50,7 @@ def test_vector_mlp_is_the_tracklet_mlp_on_a_flat_vector() -> None:
     ext = VectorMLPExtractor(spaces.Box(-np.inf, np.inf, (18,), np.float32), hidden=(32, 16))
     assert ext(torch.rand(5, 18)).shape == (5, 16) and ext.features_dim == 16
     tracklet = TrackletMLPExtractor(tracklet_space(), hidden=(32, 16))
-    assert [type(m) for m in ext.mlp] == [type(m) for m in tracklet.mlp]
+    assert [type(m) for m in ext.core.mlp] == [type(m) for m in tracklet.core.mlp]
     with pytest.raises(TypeError, match="flat Box"):
         VectorMLPExtractor(tracklet_space())
 
@@ -127,3 +130,22 @@ def test_gcn_with_no_real_node_gives_zeros() -> None:
     ext = GCNExtractor(tracklet_space())
     obs = {"nodes": torch.randn(2, ROWS, SIZE), "mask": torch.zeros(2, ROWS)}
     assert torch.equal(ext(obs), torch.zeros(2, ext.features_dim))
+
+
+def test_the_networks_are_plain_torch() -> None:
+    code = (
+        "import sys, baselines.networks; "
+        "assert 'stable_baselines3' not in sys.modules and 'ray' not in sys.modules"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_a_state_dict_saved_before_the_core_moved_still_loads() -> None:
+    torch.manual_seed(0)
+    saved = GCNExtractor(tracklet_space()).state_dict()
+    old = {key.removeprefix("core."): value for key, value in saved.items()}
+    assert "layers.0.w_self.weight" in old
+    torch.manual_seed(1)
+    ext = GCNExtractor(tracklet_space())
+    ext.load_state_dict(old)
+    assert all(torch.equal(ext.state_dict()[k], v) for k, v in saved.items())

@@ -1,0 +1,254 @@
+"""The baselines' networks as plain torch modules, shared by every training engine.
+
+Torch and gymnasium only (no stable-baselines3, no Ray): the SB3 features extractors
+(``baselines.extractors``) and the RLlib modules (``baselines.rllib_modules``) wrap these same
+modules, so both engines train the same network on the same observations.
+
+- :class:`TrackletGCN`: the paper's graph network over an agent's K + 1 tracklet nodes.
+- :class:`TrackletMLP`: the same observation flattened into an MLP.
+- :class:`VectorMLP`: that MLP on a flat vector (the State+MLP reference).
+- :class:`ImageCNN`: one small CNN for channel-first images (pixels and segmentation maps).
+
+Each has ``features_dim``, the size of its output. Tracklet observations are
+``Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,)))``, the agent's own node first, as
+``wrappers.SemanticTrackletWrapper(obs_format="dict")`` makes them.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+
+import torch
+from gymnasium import spaces
+from torch import nn
+
+
+def tracklet_shape(who: str, observation_space: spaces.Space) -> tuple[int, int]:
+    """``(K + 1, D)`` of a tracklet ``Dict`` space, or a ``TypeError`` naming what is allowed."""
+    ok = (
+        isinstance(observation_space, spaces.Dict)
+        and set(observation_space.spaces) == {"nodes", "mask"}
+        and len(observation_space["nodes"].shape) == 2
+        and observation_space["mask"].shape == observation_space["nodes"].shape[:1]
+    )
+    if not ok:
+        raise TypeError(
+            f"{who}: observation space must be Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,))) "
+            f"(wrappers.SemanticTrackletWrapper with obs_format='dict'), got {observation_space}"
+        )
+    rows, size = observation_space["nodes"].shape
+    return int(rows), int(size)
+
+
+def layer_sizes(who: str, hidden: Sequence[int]) -> tuple[int, ...]:
+    """``hidden`` as a tuple of positive ints, or a ``ValueError`` naming ``who``."""
+    sizes = tuple(int(h) for h in hidden)
+    if not sizes or min(sizes) < 1:
+        raise ValueError(f"{who}: hidden must be positive layer sizes, got {hidden!r}")
+    return sizes
+
+
+class GCNLayer(nn.Module):
+    """One graph convolution of the paper: ``relu((A P W_other + P W_self) / (K + 1))``.
+
+    ``A`` is the adjacency of the complete graph over the real nodes (no self loops: a node's
+    own term is ``P W_self``); padding nodes have no edges, so they never reach a real node.
+    The divisor is the constant number of node slots ``K + 1``, as in the paper.
+
+    Args:
+        in_features: node feature size of the input.
+        out_features: node feature size of the output.
+    """
+
+    def __init__(self, in_features: int, out_features: int) -> None:
+        super().__init__()
+        self.w_other = nn.Linear(in_features, out_features, bias=False)
+        self.w_self = nn.Linear(in_features, out_features, bias=True)
+
+    def forward(self, nodes: torch.Tensor, adjacency: torch.Tensor) -> torch.Tensor:
+        """``nodes`` ``(B, K + 1, F_in)`` and ``adjacency`` ``(B, K + 1, K + 1)`` to new nodes."""
+        messages = torch.bmm(adjacency, self.w_other(nodes))
+        return torch.relu((messages + self.w_self(nodes)) / nodes.shape[1])
+
+
+def complete_adjacency(mask: torch.Tensor) -> torch.Tensor:
+    """``(B, K + 1, K + 1)`` adjacency of the complete graph over the nodes where ``mask`` is 1.
+
+    ``A[b, i, j] = mask[b, i] * mask[b, j]`` for ``i != j`` and 0 on the diagonal.
+    """
+    eye = torch.eye(mask.shape[1], dtype=mask.dtype, device=mask.device)
+    return mask[:, :, None] * mask[:, None, :] * (1.0 - eye)
+
+
+class TrackletGCN(nn.Module):
+    """The paper's GCN: ``L`` graph convolutions, then a max-pool over the real nodes.
+
+    Every layer treats all nodes alike, so the output is invariant to any permutation of the
+    nodes (in particular of the non-self nodes); the agent finds itself through the "self" role
+    of its node. Padding nodes (``mask == 0``) are cut out of the adjacency and of the pooling.
+    An observation with no real node at all gives zero features.
+
+    Args:
+        observation_space: ``Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,)))``.
+        hidden: output size of each graph layer; the last one is ``features_dim``.
+        who: the name in error messages (the wrapping class's).
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Dict,
+        hidden: Sequence[int] = (128, 128),
+        who: str = "TrackletGCN",
+    ) -> None:
+        _, size = tracklet_shape(who, observation_space)
+        hidden = layer_sizes(who, hidden)
+        super().__init__()
+        self.features_dim = hidden[-1]
+        self.layers = nn.ModuleList(GCNLayer(a, b) for a, b in itertools.pairwise((size, *hidden)))
+
+    def forward(self, observations: dict[str, torch.Tensor]) -> torch.Tensor:
+        mask = observations["mask"]
+        nodes = observations["nodes"] * mask[..., None]
+        adjacency = complete_adjacency(mask)
+        for layer in self.layers:
+            nodes = layer(nodes, adjacency)
+        real = mask[..., None] > 0.5
+        pooled = nodes.masked_fill(~real, float("-inf")).amax(dim=1)
+        return torch.where(real.any(dim=1), pooled, torch.zeros_like(pooled))
+
+
+def relu_mlp(width: int, hidden: tuple[int, ...]) -> nn.Sequential:
+    """``Linear -> ReLU`` per size of ``hidden``, from ``width`` inputs."""
+    layers: list[nn.Module] = []
+    for h in hidden:
+        layers += [nn.Linear(width, h), nn.ReLU()]
+        width = h
+    return nn.Sequential(*layers)
+
+
+class TrackletMLP(nn.Module):
+    """Tracklet nodes flattened (padding zeroed), with the mask appended, into an MLP.
+
+    The node order (own node first, then neighbours nearest first) becomes positions in the
+    input vector, so this network is not permutation invariant: the paper's Tracklets+MLP.
+
+    Args:
+        observation_space: ``Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,)))``.
+        hidden: hidden layer sizes; the last one is ``features_dim``.
+        who: the name in error messages (the wrapping class's).
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Dict,
+        hidden: Sequence[int] = (128, 128),
+        who: str = "TrackletMLP",
+    ) -> None:
+        rows, size = tracklet_shape(who, observation_space)
+        hidden = layer_sizes(who, hidden)
+        super().__init__()
+        self.features_dim = hidden[-1]
+        self.mlp = relu_mlp(rows * size + rows, hidden)
+
+    def forward(self, observations: dict[str, torch.Tensor]) -> torch.Tensor:
+        mask = observations["mask"]
+        nodes = (observations["nodes"] * mask[..., None]).flatten(1)
+        return self.mlp(torch.cat((nodes, mask), dim=1))
+
+
+class VectorMLP(nn.Module):
+    """A flat vector into the same MLP as :class:`TrackletMLP` (State+MLP).
+
+    Args:
+        observation_space: ``Box((D,))``.
+        hidden: hidden layer sizes; the last one is ``features_dim``.
+        who: the name in error messages (the wrapping class's).
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Box,
+        hidden: Sequence[int] = (128, 128),
+        who: str = "VectorMLP",
+    ) -> None:
+        if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 1:
+            raise TypeError(
+                f"{who}: observation space must be a flat Box((D,)), got {observation_space}"
+            )
+        hidden = layer_sizes(who, hidden)
+        super().__init__()
+        self.features_dim = hidden[-1]
+        self.mlp = relu_mlp(int(observation_space.shape[0]), hidden)
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        return self.mlp(observations)
+
+
+class ImageCNN(nn.Module):
+    """A CNN small enough for CPU training: two convolutions and one linear layer.
+
+    ``Conv(16, 4x4, stride 4) -> ReLU -> Conv(32, 3x3, stride 2) -> ReLU -> Linear(features_dim)
+    -> ReLU``. The first layer cuts 84 x 84 into 21 x 21 patches of 4 x 4 pixels, so every
+    entity (radius >= 2.5 px) covers at least one patch. Inputs are channel-first images
+    scaled to ``[0, 1]`` (the engine's glue divides uint8 images by 255).
+
+    Args:
+        observation_space: ``Box((C, H, W))`` channel-first images, H and W >= 16.
+        features_dim: size of the output features.
+        who: the name in error messages (the wrapping class's).
+    """
+
+    def __init__(
+        self, observation_space: spaces.Box, features_dim: int = 128, who: str = "ImageCNN"
+    ) -> None:
+        if not isinstance(observation_space, spaces.Box) or len(observation_space.shape) != 3:
+            raise TypeError(
+                f"{who}: observation space must be a Box of channel-first images (C, H, W), "
+                f"got {observation_space}"
+            )
+        channels, height, width = observation_space.shape
+        if channels > min(height, width) or min(height, width) < 16:
+            raise TypeError(
+                f"{who}: observation shape {observation_space.shape} is not channel-first "
+                f"(C, H, W) with H, W >= 16; transpose the images (C first)"
+            )
+        super().__init__()
+        self.features_dim = int(features_dim)
+        self.cnn = nn.Sequential(
+            nn.Conv2d(channels, 16, kernel_size=4, stride=4),
+            nn.ReLU(),
+            nn.Conv2d(16, 32, kernel_size=3, stride=2),
+            nn.ReLU(),
+            nn.Flatten(),
+        )
+        with torch.no_grad():
+            flat = self.cnn(torch.zeros(1, channels, height, width)).shape[1]
+        self.linear = nn.Sequential(nn.Linear(flat, int(features_dim)), nn.ReLU())
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        # Channels-last input takes the convolutions' faster CPU kernels: the same outputs,
+        # about 1.2x faster updates (docs/benchmarks.md, "Training throughput").
+        images = observations.contiguous(memory_format=torch.channels_last)
+        return self.linear(self.cnn(images))
+
+
+def features_network(
+    arch: str, observation_space: spaces.Space, width: int, layers: int
+) -> nn.Module:
+    """The shared network of an architecture (``cnn``, ``mlp``, ``gcn``) on a space.
+
+    ``mlp`` on a flat ``Box`` is :class:`VectorMLP` (state vectors), on a tracklet ``Dict``
+    :class:`TrackletMLP`. ``width`` is the features size; ``layers`` the number of graph or MLP
+    layers (``PPOConfig.features_dim`` and ``PPOConfig.gcn_layers``).
+    """
+    hidden = [width] * layers
+    if arch == "cnn":
+        return ImageCNN(observation_space, features_dim=width)
+    if arch == "gcn":
+        return TrackletGCN(observation_space, hidden)
+    if arch == "mlp" and isinstance(observation_space, spaces.Box):
+        return VectorMLP(observation_space, hidden)
+    if arch == "mlp":
+        return TrackletMLP(observation_space, hidden)
+    raise ValueError(f"unknown architecture {arch!r}; allowed: cnn, mlp, gcn")
