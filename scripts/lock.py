@@ -1,14 +1,21 @@
-"""Refresh or check ``requirements/lock.txt``, the fully pinned set that set-up and CI install.
+"""Refresh or check the locks, the fully pinned sets that set-up and CI install.
 
-The lock is pip-tools' ``pip-compile`` over pyproject.toml's dependencies and its extras
-``test``, ``baselines``, ``bench`` and ``human``, plus ``requirements/torch-cpu.in`` (torch's
-CPU build). Its first line records a digest of those inputs, so a change to pyproject.toml's
-dependencies without a refreshed lock is caught by ``--check`` (a test runs it).
+- ``requirements/lock.txt`` (``.venv``): pip-tools' ``pip-compile`` over pyproject.toml's
+  dependencies and its extras ``test``, ``baselines``, ``bench`` and ``human``, plus
+  ``requirements/torch-cpu.in`` (torch's CPU build).
+- ``requirements/lock-rllib.txt`` (``.venv-rllib``, ``bash scripts/setup.sh --rllib``): the same
+  with the extras ``test``, ``baselines`` and ``rllib``. Ray pins a gymnasium older than the
+  main lock's, so the RLlib engine cannot share the main venv.
+
+Each lock's first line records a digest of its own inputs (the extras it is made from, not the
+others), so a change to pyproject.toml's dependencies without a refreshed lock is caught by
+``--check`` (a test runs it).
 
 Usage::
 
-    python scripts/lock.py           # re-resolve today's releases and rewrite the lock
-    python scripts/lock.py --check   # exit 1 if the inputs changed since the lock was made
+    python scripts/lock.py                # re-resolve today's releases and rewrite both locks
+    python scripts/lock.py --only rllib   # rewrite one lock (main or rllib)
+    python scripts/lock.py --check        # exit 1 if the inputs changed since a lock was made
 
 The library's own requirements stay ranges; only set-up and CI are pinned.
 """
@@ -21,6 +28,7 @@ import json
 import subprocess
 import sys
 import venv
+from dataclasses import dataclass
 from pathlib import Path
 
 import tomllib
@@ -28,20 +36,34 @@ import tomllib
 ROOT = Path(__file__).resolve().parents[1]
 PYPROJECT = ROOT / "pyproject.toml"
 TORCH_IN = ROOT / "requirements" / "torch-cpu.in"
-LOCK = ROOT / "requirements" / "lock.txt"
-EXTRAS = ("test", "baselines", "bench", "human")
 PIP_TOOLS = "pip-tools==7.7.0"
 TOOLS_VENV = ROOT / "build" / "lock-tools"
 DIGEST_PREFIX = "# inputs-sha256: "
 
 
-def inputs_digest() -> str:
-    """SHA-256 of what the lock is resolved from: the dependency tables and the torch pin."""
+@dataclass(frozen=True)
+class Lock:
+    """One lock: its file and the extras of pyproject.toml it is resolved from."""
+
+    name: str
+    path: Path
+    extras: tuple[str, ...]
+
+
+MAIN = Lock("main", ROOT / "requirements" / "lock.txt", ("test", "baselines", "bench", "human"))
+RLLIB = Lock("rllib", ROOT / "requirements" / "lock-rllib.txt", ("test", "baselines", "rllib"))
+LOCKS = {lock.name: lock for lock in (MAIN, RLLIB)}
+
+
+def inputs_digest(lock: Lock = MAIN) -> str:
+    """SHA-256 of what ``lock`` is resolved from: the dependencies, its extras' tables and the
+    torch pin (another lock's extras do not change it)."""
     project = tomllib.loads(PYPROJECT.read_text())["project"]
+    optional = project.get("optional-dependencies", {})
     inputs = {
         "requires-python": project.get("requires-python"),
         "dependencies": project.get("dependencies", []),
-        "optional-dependencies": project.get("optional-dependencies", {}),
+        "optional-dependencies": {k: v for k, v in optional.items() if k in lock.extras},
         "torch-cpu.in": [
             line.strip()
             for line in TORCH_IN.read_text().splitlines()
@@ -51,11 +73,11 @@ def inputs_digest() -> str:
     return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
 
 
-def recorded_digest() -> str | None:
-    """The digest written in the lock's first line, if any."""
-    if not LOCK.exists():
+def recorded_digest(lock: Lock = MAIN) -> str | None:
+    """The digest written in the first line of ``lock``, if any."""
+    if not lock.path.exists():
         return None
-    first = LOCK.read_text().splitlines()[:1]
+    first = lock.path.read_text().splitlines()[:1]
     if first and first[0].startswith(DIGEST_PREFIX):
         return first[0].removeprefix(DIGEST_PREFIX).strip()
     return None
@@ -73,9 +95,9 @@ def pip_compile() -> Path:
     return exe
 
 
-def refresh() -> None:
-    """Resolve the inputs against today's releases and rewrite the lock with their digest."""
-    extras = [f"--extra={extra}" for extra in EXTRAS]
+def refresh(lock: Lock = MAIN) -> None:
+    """Resolve the inputs against today's releases and rewrite ``lock`` with their digest."""
+    extras = [f"--extra={extra}" for extra in lock.extras]
     subprocess.run(
         [
             str(pip_compile()),
@@ -86,38 +108,48 @@ def refresh() -> None:
             "--upgrade",
             "--allow-unsafe",  # pins pip and setuptools too
             *extras,
-            f"--output-file={LOCK.relative_to(ROOT)}",
+            f"--output-file={lock.path.relative_to(ROOT)}",
             "pyproject.toml",
             str(TORCH_IN.relative_to(ROOT)),
         ],
         check=True,
         cwd=ROOT,
     )
-    body = LOCK.read_text()
-    LOCK.write_text(f"{DIGEST_PREFIX}{inputs_digest()}\n{body}")
-    print(f"wrote {LOCK.relative_to(ROOT)}")
+    body = lock.path.read_text()
+    lock.path.write_text(f"{DIGEST_PREFIX}{inputs_digest(lock)}\n{body}")
+    print(f"wrote {lock.path.relative_to(ROOT)}")
 
 
-def check() -> int:
-    """0 if the lock was made from the current inputs, else 1 with what to run."""
-    if recorded_digest() == inputs_digest():
-        print(f"{LOCK.relative_to(ROOT)} is up to date with pyproject.toml")
-        return 0
-    print(
-        f"{LOCK.relative_to(ROOT)} was not made from the current pyproject.toml dependencies "
-        f"(or {TORCH_IN.relative_to(ROOT)}); refresh it: python scripts/lock.py",
-        file=sys.stderr,
-    )
-    return 1
+def check(locks: tuple[Lock, ...] = (MAIN, RLLIB)) -> int:
+    """0 if every lock was made from the current inputs, else 1 with what to run."""
+    status = 0
+    for lock in locks:
+        path = lock.path.relative_to(ROOT)
+        if recorded_digest(lock) == inputs_digest(lock):
+            print(f"{path} is up to date with pyproject.toml")
+            continue
+        print(
+            f"{path} was not made from the current pyproject.toml dependencies (extras "
+            f"{', '.join(lock.extras)}) or {TORCH_IN.relative_to(ROOT)}; refresh it: "
+            f"python scripts/lock.py --only {lock.name}",
+            file=sys.stderr,
+        )
+        status = 1
+    return status
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--check", action="store_true", help="only check the lock's digest")
+    parser.add_argument("--check", action="store_true", help="only check the locks' digests")
+    parser.add_argument(
+        "--only", choices=tuple(LOCKS), default=None, help="refresh or check this lock only"
+    )
     args = parser.parse_args()
+    locks = (LOCKS[args.only],) if args.only else tuple(LOCKS.values())
     if args.check:
-        return check()
-    refresh()
+        return check(locks)
+    for lock in locks:
+        refresh(lock)
     return 0
 
 

@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 import tomllib
 from packaging.requirements import Requirement
 
@@ -15,11 +16,9 @@ ROOT = Path(__file__).resolve().parents[1]
 LOCK_SCRIPT = ROOT / "scripts" / "lock.py"
 
 
-def locked_versions() -> dict[str, str]:
-    """``{normalised name: version}`` of every pin in requirements/lock.txt."""
-    pins = re.findall(
-        r"^([A-Za-z0-9_.\-]+)==(\S+)", (ROOT / "requirements/lock.txt").read_text(), re.M
-    )
+def locked_versions(lock: str = "requirements/lock.txt") -> dict[str, str]:
+    """``{normalised name: version}`` of every pin in a lock file."""
+    pins = re.findall(r"^([A-Za-z0-9_.\-]+)==(\S+)", (ROOT / lock).read_text(), re.M)
     return {re.sub(r"[-_.]+", "-", name).lower(): version for name, version in pins}
 
 
@@ -42,11 +41,25 @@ def test_the_check_fails_when_a_dependency_changes(tmp_path: Path) -> None:
     assert lock["check"]() == 1
 
 
-def test_every_declared_requirement_is_pinned_within_its_range() -> None:
+def test_the_locks_cover_every_extra_and_only_rllibs_holds_ray() -> None:
+    lock = runpy.run_path(str(LOCK_SCRIPT))
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    covered = {extra for spec in lock["LOCKS"].values() for extra in spec.extras}
+    assert covered == set(project["optional-dependencies"])
+    assert "rllib" not in lock["MAIN"].extras  # ray pins a gymnasium the main lock cannot have
+    assert "ray" not in locked_versions() and "ray" in locked_versions(RLLIB_LOCK)
+
+
+RLLIB_LOCK = "requirements/lock-rllib.txt"
+
+
+@pytest.mark.parametrize("name", ["main", "rllib"])
+def test_every_declared_requirement_is_pinned_within_its_range(name: str) -> None:
+    spec = runpy.run_path(str(LOCK_SCRIPT))["LOCKS"][name]
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     extras = project["optional-dependencies"]
-    declared = [*project["dependencies"], *(r for name in extras for r in extras[name])]
-    pins = locked_versions()
+    declared = [*project["dependencies"], *(r for extra in spec.extras for r in extras[extra])]
+    pins = locked_versions(str(spec.path.relative_to(ROOT)))
     for line in declared:
         requirement = Requirement(line)
         name = re.sub(r"[-_.]+", "-", requirement.name).lower()
