@@ -6,8 +6,10 @@ representation: the comparison is never tuned unevenly.
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import os
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -52,6 +54,10 @@ def available_cores() -> int:
     """The CPU cores this process may run on."""
     return len(os.sched_getaffinity(0))
 
+
+ENGINES = ("sb3", "rllib")
+"""Training engines: ``sb3`` (stable-baselines3, one process) and ``rllib`` (Ray RLlib, the extra
+``rllib``: a local Ray or a cluster; ``baselines.rllib_engine``)."""
 
 DEVICES = ("auto", "cpu", "cuda")
 """Where torch trains and evaluates: ``auto`` is a GPU where torch sees one, else the CPU."""
@@ -120,6 +126,12 @@ class TrainArgs:
             since the env work is single-threaded. How a run is executed, not what it is:
             neither this nor ``device`` is part of :meth:`identity`.
         ppo: the shared hyperparameters.
+        engine: ``sb3`` or ``rllib`` (see :data:`ENGINES`); part of :meth:`identity`, since the
+            engines' runs differ (records from before the field existed are ``sb3``).
+        address: the Ray cluster of ``--engine rllib`` (``""``: a Ray started for the run, on
+            this machine).
+        num_env_runners: RLlib's sampling processes (0: the driver samples); like ``address``
+            how a run is executed, not part of :meth:`identity`.
     """
 
     task: str = "navigation"
@@ -139,6 +151,9 @@ class TrainArgs:
     device: str = "auto"
     threads: int = 0
     ppo: PPOConfig = field(default_factory=PPOConfig)
+    engine: str = "sb3"
+    address: str = ""
+    num_env_runners: int = 0
 
     @property
     def baseline(self) -> str:
@@ -183,7 +198,8 @@ class TrainArgs:
     def identity(self) -> dict[str, Any]:
         """What defines the experiment (a resumed run must match it; the budget may grow)."""
         d = to_dict(self)
-        for key in ("timesteps", "out", "progress", "max_minutes", "device", "threads"):
+        execution = ("device", "threads", "address", "num_env_runners")
+        for key in ("timesteps", "out", "progress", "max_minutes", *execution):
             d.pop(key)
         return d
 
@@ -224,6 +240,7 @@ def check_args(args: TrainArgs) -> None:
         raise ValueError(f"--unseen must be one of {UNSEEN_MODES}, got {args.unseen!r}")
     if args.device not in DEVICES:
         raise ValueError(f"--device must be one of {DEVICES}, got {args.device!r}")
+    check_engine(args.engine, args.address, args.num_env_runners)
     if args.threads < 0:
         raise ValueError(f"--threads must be >= 0 (0: every core), got {args.threads}")
     if args.agents < 1:
@@ -239,6 +256,57 @@ def check_args(args: TrainArgs) -> None:
         raise ValueError("--evaluations and --eval-episodes must be >= 1")
     if args.ppo.n_steps < 1 or args.ppo.num_arenas < 1:
         raise ValueError("PPOConfig.n_steps and PPOConfig.num_arenas must be >= 1")
+
+
+RAY_ADDRESS = re.compile(r"^(auto|(ray://)?[A-Za-z0-9.\-\[\]:]+:\d{1,5})$")
+"""What ``--address`` may be: ``auto``, ``HOST:PORT`` or ``ray://HOST:PORT``."""
+
+
+def check_engine(engine: str, address: str, num_env_runners: int) -> None:
+    """Raise ``ValueError`` for an unknown engine, a malformed Ray address or an RLlib option
+    given to SB3 (checked without importing Ray)."""
+    if engine not in ENGINES:
+        raise ValueError(f"--engine must be one of {ENGINES}, got {engine!r}")
+    if num_env_runners < 0:
+        raise ValueError(
+            f"--num-env-runners must be >= 0 (0: the driver samples), got {num_env_runners}"
+        )
+    if engine != "rllib" and (address or num_env_runners):
+        raise ValueError(
+            "--address and --num-env-runners are options of the RLlib engine; add --engine rllib "
+            "or remove them"
+        )
+    if address and not RAY_ADDRESS.match(address):
+        raise ValueError(
+            f"--address {address!r} is not a Ray cluster address; use HOST:PORT of the head "
+            f"node (e.g. 10.0.0.5:6379), ray://HOST:PORT (Ray Client), auto (the cluster that "
+            f"`ray start` made on this node), or leave it out for a Ray started for the run"
+        )
+
+
+def add_engine_arguments(p: argparse.ArgumentParser) -> None:
+    """``--engine``, ``--address`` and ``--num-env-runners`` (``baselines.train`` and
+    ``baselines.reproduce``)."""
+    d = TrainArgs()
+    p.add_argument(
+        "--engine",
+        choices=ENGINES,
+        default=d.engine,
+        help="sb3: stable-baselines3 in this process; rllib: Ray RLlib (the extra rllib, "
+        "bash scripts/setup.sh --rllib), on this machine or a cluster (--address)",
+    )
+    p.add_argument(
+        "--address",
+        default=d.address,
+        help="rllib: the Ray cluster to join (HOST:PORT of its head, or auto); default: a Ray "
+        "started for the run on this machine",
+    )
+    p.add_argument(
+        "--num-env-runners",
+        type=int,
+        default=d.num_env_runners,
+        help="rllib: sampling processes, spread over the cluster (0: the driver samples)",
+    )
 
 
 def to_dict(args: TrainArgs) -> dict[str, Any]:

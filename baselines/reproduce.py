@@ -41,7 +41,9 @@ from baselines.config import (
     TASKS,
     PPOConfig,
     TrainArgs,
+    add_engine_arguments,
     available_cores,
+    check_engine,
     from_dict,
     to_dict,
 )
@@ -222,6 +224,7 @@ def reproduce(
     device: str = "auto",
     only: tuple[str, ...] | None = None,
     command: str | None = None,
+    engine: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Train every run of ``tier`` that has no finished record in ``out``, then write the
     tables, the figure and a summary of every finished run.
@@ -229,11 +232,18 @@ def reproduce(
     ``report_only``: train nothing. ``only``: train only the runs of these baselines (the
     paper's names, e.g. ``Tracklets+GCN``); the report still shows every finished run. Runs go
     to ``device``; each of the ``jobs`` parallel runs updates on its share of the cores.
-    ``command`` is the command line the report names (default: the tier's).
+    ``command`` is the command line the report names (default: the tier's). ``engine``: the
+    runs' ``engine``, ``address`` and ``num_env_runners`` (default SB3); RLlib runs go one at a
+    time (Ray spreads each run's sampling).
     """
     out.mkdir(parents=True, exist_ok=True)
+    engine = engine or {}
+    jobs = 1 if engine.get("engine") == "rllib" else jobs
     threads = max(1, available_cores() // jobs)
-    runs = [dataclasses.replace(args, device=device, threads=threads) for args in plan(tier, out)]
+    runs = [
+        dataclasses.replace(args, device=device, threads=threads, **engine)
+        for args in plan(tier, out)
+    ]
     records: dict[str, dict[str, Any]] = {}
     todo = []
     for args in runs:
@@ -551,6 +561,7 @@ def build_parser() -> argparse.ArgumentParser:
         f"shows every finished run",
     )
     p.add_argument("--device", choices=DEVICES, default="auto", help="auto: a GPU if any")
+    add_engine_arguments(p)
     p.add_argument(
         "--plan",
         action="store_true",
@@ -589,6 +600,17 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     command = f"python -m baselines.reproduce --tier {ns.tier} --out {out}"
     command += f" --tasks {' '.join(ns.tasks)}" if ns.tasks else ""
+    command += "" if ns.engine == "sb3" else f" --engine {ns.engine}"
+    engine = {"engine": ns.engine, "address": ns.address, "num_env_runners": ns.num_env_runners}
+    try:
+        check_engine(**engine)
+        if ns.engine == "rllib":
+            from baselines.rllib_engine import require_rllib
+
+            require_rllib()
+    except ValueError as err:
+        print(f"baselines.reproduce: error: {err}", file=sys.stderr)
+        return 2
     only = tuple(ns.baselines) if ns.baselines else None
     reproduce(
         tier,
@@ -598,6 +620,7 @@ def main(argv: list[str] | None = None) -> int:
         device=ns.device,
         only=only,
         command=command,
+        engine=engine,
     )
     return 0
 

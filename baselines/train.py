@@ -45,6 +45,7 @@ from baselines.config import (
     TASKS,
     PPOConfig,
     TrainArgs,
+    add_engine_arguments,
     available_cores,
     check_args,
     from_dict,
@@ -255,6 +256,10 @@ def prepare_run_dir(args: TrainArgs, resume: bool) -> Path:
 def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
     """Train, evaluate by the protocol, checkpoint, and write the results; return them."""
     check_args(args)
+    if args.engine == "rllib":
+        from baselines.rllib_engine import run as run_rllib  # a clear error without the extra
+
+        return run_rllib(args, resume)
     torch.set_num_threads(1)
     run_dir = prepare_run_dir(args, resume)
     folder = latest_checkpoint(run_dir) if resume else None
@@ -347,6 +352,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--threads", type=int, default=d.threads, help="torch threads for updates (0: all cores)"
     )
+    add_engine_arguments(p)
     p.add_argument("--resume", action="store_true", help="continue the run in --out")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument(
@@ -400,6 +406,9 @@ def args_from_cli(argv: list[str] | None = None) -> tuple[TrainArgs, bool]:
         device=ns.device,
         threads=ns.threads,
         ppo=parse_ppo_overrides(ns.ppo),
+        engine=ns.engine,
+        address=ns.address,
+        num_env_runners=ns.num_env_runners,
     )
     return args, ns.resume
 

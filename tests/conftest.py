@@ -3,16 +3,25 @@
 - pygame must find SDL's dummy drivers (no display, no sound card).
 - A skip fails the run unless its reason is on ``ALLOWED_SKIP_REASONS``: a test must never skip
   in silence because a declared dependency is missing or was renamed.
+- ``tests/rllib`` (the RLlib engine) runs in the venv of the extra ``rllib`` (``.venv-rllib``,
+  ``bash scripts/setup.sh --rllib``; ``.ci/run`` runs it there after the main suite). The main
+  venv cannot hold Ray (it pins an older gymnasium), so there the folder is not collected at
+  all, rather than skipped: ``.venv-rllib/bin/python -m pytest tests/rllib`` runs it, and a
+  ``.venv-rllib`` without Ray collects nothing, which pytest fails (exit 5).
 """
 
 from __future__ import annotations
 
+import importlib.util
 import os
 
 import pytest
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+
+collect_ignore = [] if importlib.util.find_spec("ray") else ["rllib"]
+"""Paths pytest leaves out: ``rllib`` in a venv without Ray (see the module docstring)."""
 
 ALLOWED_SKIP_REASONS = ("needs a GPU",)
 """A skip is allowed only when its reason contains one of these."""
