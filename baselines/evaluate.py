@@ -4,7 +4,8 @@ Example::
 
     python -m baselines.evaluate runs/nav_gcn --episodes 100 --gif runs/nav_gcn/episode.gif
 
-``CHECKPOINT`` is a run directory, a checkpoint folder or a ``model.zip``. The task, team size
+``CHECKPOINT`` is a run directory, a checkpoint folder or a ``model.zip`` (a run of
+``--engine rllib``: its directory or its ``policy.pt``, evaluated on the CPU). The task, team size
 and representation come from the training arguments stored in the model; ``--task`` and
 ``--agents`` evaluate it elsewhere, when the observation spaces match (e.g. Tracklets+GCN
 trained at N=3 on navigation N=6: its graph has K + 1 nodes whatever N). Rewards follow
@@ -64,9 +65,16 @@ def evaluate(
     team returns of both, and with ``random_baseline`` the same for uniformly random actions.
     """
     torch.set_num_threads(1)
-    path = resolve_model_path(checkpoint)
-    model = load_model(path, device=device)
-    args = run_args(model, path)
+    rllib = Path(checkpoint) / "policy.pt" if Path(checkpoint).is_dir() else Path(checkpoint)
+    if rllib.suffix == ".pt" and rllib.exists():  # a run of --engine rllib
+        from baselines.rllib_engine import load_policy
+
+        path = rllib
+        model, args = load_policy(rllib)
+    else:
+        path = resolve_model_path(checkpoint)
+        model = load_model(path, device=device)
+        args = run_args(model, path)
     changes = {k: v for k, v in (("task", task), ("agents", agents)) if v is not None}
     args = dataclasses.replace(args, **changes)
     check_args(args)

@@ -192,7 +192,7 @@ def load_policy(path: str | Path) -> tuple[Any, TrainArgs]:
     module = glue.module_spec(args, saved["observation_space"], saved["action_space"]).build()
     module.load_state_dict(saved["state_dict"])
     module.eval()
-    return glue.ModulePolicy(module), args
+    return glue.ModulePolicy(module, saved["config"]), args
 
 
 def sampled_agent_steps(result: dict[str, Any], env_config: dict[str, Any], n: int) -> int:

@@ -294,9 +294,12 @@ class ModulePolicy:
     them reproducible as it does for SB3 models.
     """
 
-    def __init__(self, module: SharedPPOModule) -> None:
+    def __init__(self, module: SharedPPOModule, config: dict[str, Any] | None = None) -> None:
         self.module = module
         self.device = torch.device("cpu")
+        self.observation_space = module.observation_space
+        self.action_space = module.action_space
+        self.baselines_config = config  # the run's to_dict(TrainArgs), as SB3 models carry it
 
     def follow(self, algo: Any) -> ModulePolicy:
         """Take the weights that ``algo``'s learner has now; return self."""
