@@ -23,6 +23,7 @@ import numpy as np
 import torch
 from gymnasium import spaces
 from ray.rllib.algorithms.ppo import PPOConfig as RLlibPPOConfig
+from ray.rllib.algorithms.ppo.torch.ppo_torch_learner import PPOTorchLearner
 from ray.rllib.core.columns import Columns
 from ray.rllib.core.rl_module.apis import ValueFunctionAPI
 from ray.rllib.core.rl_module.multi_rl_module import MultiRLModuleSpec
@@ -186,6 +187,20 @@ class SharedPPOModule(TorchRLModule, ValueFunctionAPI):
         return self.value(self.vf(embeddings)).squeeze(-1)
 
 
+class SB3AdamLearner(PPOTorchLearner):
+    """RLlib's PPO learner with SB3's optimiser: Adam with ``eps=1e-5`` (torch's default, and
+    RLlib's, is 1e-8)."""
+
+    def configure_optimizers_for_module(self, module_id: str, config: Any = None) -> None:
+        params = self.get_parameters(self._module[module_id])
+        self.register_optimizer(
+            module_id=module_id,
+            optimizer=torch.optim.Adam(params, eps=1e-5),
+            params=params,
+            lr_or_lr_schedule=config.lr,
+        )
+
+
 def module_spec(
     args: TrainArgs,
     observation_space: spaces.Space | None = None,
@@ -248,6 +263,7 @@ def rllib_config(args: TrainArgs, env_config: dict[str, Any]) -> RLlibPPOConfig:
             kl_coeff=0.0,
             vf_clip_param=float("inf"),
             use_gae=True,
+            learner_class=SB3AdamLearner,
         )
         .debugging(seed=args.seed, log_level="ERROR")
         .reporting(metrics_num_episodes_for_smoothing=1)

@@ -102,3 +102,33 @@ def test_rays_files_stay_in_the_tests_temporary_directory(gcn_run: Path, ray_hom
     session = Path(ray._private.worker._global_node.get_session_dir_path())
     assert ray_home in session.parents
     assert (ray_home / ".ray" / "auth_token").exists()  # token auth is on, in HOME
+
+
+def test_ppo_config_maps_onto_rllibs_ppo() -> None:
+    from baselines import rllib_glue as glue
+    from baselines.config import PPOConfig, TrainArgs, to_dict
+
+    ppo = PPOConfig()
+    args = TrainArgs(num_env_runners=2, engine="rllib")
+    env_config = {"args": to_dict(args), "arenas": glue.arenas_per_runner(args)}
+    config = glue.rllib_config(args, env_config)
+    assert env_config["arenas"] == 16  # 32 arenas over 2 runners
+    assert config.train_batch_size_per_learner == args.rollout_steps == 2400
+    assert config.rollout_fragment_length == 25 * 16 * 3  # agent-steps of one runner
+    assert config.count_steps_by == "agent_steps"
+    # 4 minibatches per epoch of the rollout and its 96 value-bootstrap steps
+    assert config.minibatch_size == (2400 + 96) // 4
+    expected = {
+        "lr": ppo.learning_rate,
+        "gamma": ppo.gamma,
+        "lambda_": ppo.gae_lambda,
+        "clip_param": ppo.clip_range,
+        "entropy_coeff": ppo.ent_coef,
+        "vf_loss_coeff": ppo.vf_coef,
+        "grad_clip": ppo.max_grad_norm,
+        "num_epochs": ppo.n_epochs,
+        "use_kl_loss": False,
+        "vf_clip_param": float("inf"),
+    }
+    assert {key: getattr(config, key) for key in expected} == expected
+    assert config.learner_class is glue.SB3AdamLearner
