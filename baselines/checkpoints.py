@@ -33,11 +33,23 @@ def save_checkpoint(
     run_dir: Path, model: PPO, normalizer: VecNormalize | None, state: dict[str, Any]
 ) -> Path:
     """Write a checkpoint at the model's current step and mark it the latest."""
-    folder = run_dir / "checkpoints" / f"step_{model.num_timesteps}"
-    folder.mkdir(parents=True, exist_ok=True)
+    folder = checkpoint_folder(run_dir, model.num_timesteps)
     model.save(folder / "model.zip")
     if normalizer is not None:
         normalizer.save(str(folder / "vecnormalize.pkl"))
+    return mark_latest(run_dir, folder, state)
+
+
+def checkpoint_folder(run_dir: Path, step: int) -> Path:
+    """``run_dir/checkpoints/step_<step>``, created (either engine's checkpoints)."""
+    folder = run_dir / "checkpoints" / f"step_{step}"
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+def mark_latest(run_dir: Path, folder: Path, state: dict[str, Any]) -> Path:
+    """Write the protocol's ``state.json`` into a written checkpoint ``folder`` and make it the
+    run's latest (``checkpoints/latest``); return the folder."""
     write_json(folder / "state.json", state)
     (run_dir / "checkpoints" / "latest").write_text(folder.name + "\n")
     return folder

@@ -19,18 +19,17 @@ checkpoint that ``--resume`` restores, and ``state.json``, the protocol's state)
 
 from __future__ import annotations
 
-import math
 import os
-import time
 from pathlib import Path
 from typing import Any
 
 import torch
 
+from baselines.checkpoints import checkpoint_folder, mark_latest
 from baselines.config import TrainArgs, available_cores, check_args, to_dict
 from baselines.envs import make_vmpe_vec_env
-from baselines.evaluation import evaluate_policy
-from baselines.results import read_json, versions, write_json
+from baselines.protocol import ProtocolBook
+from baselines.results import read_json
 
 MISSING_EXTRA = (
     "--engine rllib needs Ray RLlib, the extra rllib, which this Python cannot import ({err}); "
@@ -83,62 +82,22 @@ def start_ray(args: TrainArgs) -> None:
         ) from err
 
 
-class RLlibProtocol:
-    """The evaluation protocol's state and records, as ``baselines.train.ProtocolCallback``
-    keeps them (same fields, so ``baselines.train.write_results`` writes them alike)."""
+class RLlibProtocol(ProtocolBook):
+    """The evaluation protocol's book of an RLlib run (``baselines.protocol.ProtocolBook``, as
+    the SB3 engine keeps it, so ``baselines.train.write_results`` writes both alike)."""
 
     def __init__(self, args: TrainArgs, eval_env: Any, state: dict[str, Any] | None) -> None:
         import ray
 
-        self.args, self.eval_env = args, eval_env
-        self.versions = {**versions(), "ray": ray.__version__}
-        self.eval_every = args.eval_every()
-        self.checkpoint_every = max(1, math.ceil(args.evaluations / max(1, args.checkpoints)))
-        state = state or {}
-        self.evaluations: list[dict[str, Any]] = list(state.get("evaluations", []))
-        self.next_eval: int = int(state.get("next_eval", self.eval_every))
-        self.wall_before: float = float(state.get("wall_time_s", 0.0))
-        self.eval_time: float = float(state.get("eval_time_s", 0.0))
-        self.num_timesteps: int = int(state.get("num_timesteps", 0))
-        self.started = time.perf_counter()
-        self.stopped_by_time = False
-
-    def wall_time(self) -> float:
-        """Wall time of the run so far, earlier sessions (before ``--resume``) included."""
-        return self.wall_before + time.perf_counter() - self.started
-
-    def episodes(self) -> int:
-        """Training episodes finished so far (all arenas' episodes)."""
-        return self.num_timesteps // (self.args.agents * self.args.episode_steps)
-
-    def state(self) -> dict[str, Any]:
-        """What ``--resume`` needs to continue the protocol."""
-        return {
-            "evaluations": self.evaluations,
-            "next_eval": self.next_eval,
-            "wall_time_s": self.wall_time(),
-            "eval_time_s": self.eval_time,
-            "num_timesteps": self.num_timesteps,
-        }
+        self.eval_env = eval_env
+        self.open_book(args, state)
+        self.versions["ray"] = ray.__version__
+        self.num_timesteps = int((state or {}).get("num_timesteps", 0))
 
     def evaluate(self, policy: Any) -> dict[str, Any]:
-        """Both evaluations of ``policy`` now (``baselines.evaluation``), recorded."""
-        from baselines.train import EVAL_SEED
-
-        t0 = time.perf_counter()
+        """Both evaluations of ``policy`` now, on one torch thread, recorded."""
         torch.set_num_threads(1)
-        seed = EVAL_SEED + 1000 * self.args.seed
-        stats = evaluate_policy(policy, self.eval_env, self.args.agents, seed)
-        self.eval_time += time.perf_counter() - t0
-        row = {
-            "evaluation": len(self.evaluations) + 1,
-            "train_episodes": self.episodes(),
-            "agent_steps": int(self.num_timesteps),
-            "wall_time_s": round(self.wall_time(), 3),
-            **{k: v for k, v in stats.items() if not k.endswith("team")},
-        }
-        self.evaluations.append(row)
-        return row
+        return self.record_evaluation(policy)
 
 
 def latest(run_dir: Path) -> Path | None:
@@ -160,12 +119,9 @@ def latest(run_dir: Path) -> Path | None:
 
 def save(run_dir: Path, algo: Any, protocol: RLlibProtocol) -> Path:
     """An RLlib checkpoint of the run at its current step, marked the latest."""
-    folder = run_dir / "checkpoints" / f"step_{protocol.num_timesteps}"
-    folder.mkdir(parents=True, exist_ok=True)
+    folder = checkpoint_folder(run_dir, protocol.num_timesteps)
     algo.save_to_path(str((folder / "algorithm").resolve()))
-    write_json(folder / "state.json", protocol.state())
-    (run_dir / "checkpoints" / "latest").write_text(folder.name + "\n")
-    return folder
+    return mark_latest(run_dir, folder, protocol.state())
 
 
 def save_policy(path: Path, args: TrainArgs, module: Any) -> None:

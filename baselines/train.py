@@ -18,9 +18,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
@@ -52,13 +50,12 @@ from baselines.config import (
     to_dict,
 )
 from baselines.envs import make_vmpe_vec_env
-from baselines.evaluation import evaluate_policy, final_metric
+from baselines.evaluation import final_metric
 from baselines.policies import make_model
-from baselines.results import command_line, read_json, versions, write_csv, write_json
+from baselines.protocol import EVAL_SEED as EVAL_SEED  # where the CLIs import it from
+from baselines.protocol import ProtocolBook
+from baselines.results import command_line, read_json, write_csv, write_json
 from wrappers.graph import UNSEEN_MODES
-
-EVAL_SEED = 10_000
-"""Evaluation arena ``j`` of a run with seed ``s`` is seeded ``EVAL_SEED + 1000 * s + j``."""
 
 REWARD_CONVENTION = (
     "mean over evaluation episodes of the episode reward as the paper reports it: the shared "
@@ -72,8 +69,9 @@ EVAL_POLICY = (
 )
 
 
-class ProtocolCallback(BaseCallback):
-    """Evaluates every ``eval_every`` training episodes, checkpoints, and keeps the record.
+class ProtocolCallback(ProtocolBook, BaseCallback):
+    """Evaluates every ``eval_every`` training episodes, checkpoints, and keeps the record
+    (``baselines.protocol.ProtocolBook``).
 
     Args:
         args: the run's arguments.
@@ -91,56 +89,13 @@ class ProtocolCallback(BaseCallback):
         normalizer: VecNormalize | None,
         state: dict[str, Any] | None = None,
     ) -> None:
-        super().__init__()
-        self.args, self.eval_env, self.run_dir = args, eval_env, run_dir
-        # Read once at the start: the code that trains is the code of this commit, even if the
-        # work tree moves on while the run goes.
-        self.versions = versions()
-        self.normalizer = normalizer
-        self.eval_every = args.eval_every()
-        self.checkpoint_every = max(1, math.ceil(args.evaluations / max(1, args.checkpoints)))
-        state = state or {}
-        self.evaluations: list[dict[str, Any]] = list(state.get("evaluations", []))
-        self.next_eval: int = int(state.get("next_eval", self.eval_every))
-        self.wall_before: float = float(state.get("wall_time_s", 0.0))
-        self.eval_time: float = float(state.get("eval_time_s", 0.0))
-        self.started = time.perf_counter()
-        self.stopped_by_time = False
+        BaseCallback.__init__(self)
+        self.eval_env, self.run_dir, self.normalizer = eval_env, run_dir, normalizer
+        self.open_book(args, state)
 
-    # ---------------------------------------------------------------------------- bookkeeping
-    def wall_time(self) -> float:
-        """Wall time of the run so far, earlier sessions (before ``--resume``) included."""
-        return self.wall_before + time.perf_counter() - self.started
-
-    def episodes(self) -> int:
-        """Training episodes finished so far (all arenas' episodes)."""
-        return self.num_timesteps // (self.args.agents * self.args.episode_steps)
-
-    def state(self) -> dict[str, Any]:
-        """What ``--resume`` needs to continue the protocol."""
-        return {
-            "evaluations": self.evaluations,
-            "next_eval": self.next_eval,
-            "wall_time_s": self.wall_time(),
-            "eval_time_s": self.eval_time,
-            "num_timesteps": self.num_timesteps,
-        }
-
-    # ------------------------------------------------------------------------------- protocol
     def evaluate(self) -> dict[str, Any]:
         """Run the evaluation episodes now and record them."""
-        t0 = time.perf_counter()
-        seed = EVAL_SEED + 1000 * self.args.seed
-        stats = evaluate_policy(self.model, self.eval_env, self.args.agents, seed)
-        self.eval_time += time.perf_counter() - t0
-        row = {
-            "evaluation": len(self.evaluations) + 1,
-            "train_episodes": self.episodes(),
-            "agent_steps": int(self.num_timesteps),
-            "wall_time_s": round(self.wall_time(), 3),
-            **{k: v for k, v in stats.items() if not k.endswith("team")},
-        }
-        self.evaluations.append(row)
+        row = self.record_evaluation(self.model)
         self.logger.record("eval/mean_reward", row["mean"])
         self.logger.record("eval/team_return", row["team_mean"])
         self.logger.record("eval/deterministic_mean_reward", row["deterministic_mean"])
