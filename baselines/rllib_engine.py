@@ -55,13 +55,14 @@ def start_ray(args: TrainArgs) -> None:
     """Join ``args.address``, or start a Ray on this machine; nothing if Ray is already up.
 
     Ray's processes take one torch thread each (``OMP_NUM_THREADS=1``): sampling and updates
-    otherwise fight over the cores. A local Ray gets at least one CPU per env runner.
+    otherwise fight over the cores. A local Ray gets at least one CPU per env runner. On a
+    cluster, ``vmpe``, ``wrappers`` and ``baselines`` go to the nodes as Ray ``py_modules``.
     """
     import ray
 
     if ray.is_initialized():
         return
-    runtime_env = {"env_vars": {"OMP_NUM_THREADS": "1"}}
+    runtime_env: dict[str, Any] = {"env_vars": {"OMP_NUM_THREADS": "1"}}
     if not args.address:
         ray.init(
             address="local",
@@ -71,6 +72,13 @@ def start_ray(args: TrainArgs) -> None:
             log_to_driver=False,
         )
         return
+    import baselines
+    import vmpe
+    import wrappers
+
+    # The driver's code of this package travels with the job, so every node runs the commit
+    # that the driver runs (the nodes still need the dependencies: bash scripts/setup.sh --rllib).
+    runtime_env["py_modules"] = [vmpe, wrappers, baselines]
     try:
         ray.init(address=args.address, runtime_env=runtime_env, log_to_driver=False)
     except (ConnectionError, RuntimeError, TimeoutError) as err:
