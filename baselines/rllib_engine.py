@@ -175,6 +175,18 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
     from baselines.train import prepare_run_dir, update_threads, write_results
 
     check_args(args)
+    if args.num_env_runners > args.ppo.num_arenas:
+        raise ValueError(
+            f"--num-env-runners {args.num_env_runners} is more than the rollout's "
+            f"{args.ppo.num_arenas} arenas (PPOConfig.num_arenas), and every runner needs one; "
+            f"use at most {args.ppo.num_arenas} runners (a divisor of it keeps the rollout's "
+            f"size), or more arenas (--ppo num_arenas=..., another experiment)"
+        )
+    if args.device == "cuda":
+        raise ValueError(
+            "--device cuda: the RLlib engine updates on the driver's CPU (one local learner); "
+            "use --device auto or cpu with --engine rllib, or the SB3 engine on a GPU"
+        )
     torch.set_num_threads(1)
     os.environ.setdefault("RAY_DEDUP_LOGS", "0")
     run_dir = prepare_run_dir(args, resume)

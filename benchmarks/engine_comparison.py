@@ -100,6 +100,7 @@ def plot(out: Path) -> None:
                 f"{r['final_metric_deterministic']:.1f} | {r['agent_steps_per_s']:.0f} | "
                 f"{r['wall_time_s']:.0f} | `{r['versions']['commit'][:12]}` |"
             )
+        ax.xaxis.set_major_formatter(lambda x, _: f"{x / 1000:.0f}k")
         ax.set_xlabel("agent-steps")
         ax.set_ylabel("evaluation reward (paper convention)")
         ax.grid(alpha=0.3)

@@ -11,7 +11,7 @@ alone (``EnvRunner.sample`` on every runner at once, nothing learnt), then train
 ``--rounds`` iterations (sampling, then the PPO update in the driver). Prints sampling
 agent-steps/s, the time of one update, and what Amdahl's law predicts for 16 and 64 runners
 from the two: sampling splits over the runners, the update (and the evaluations) stay serial
-in the driver.
+in the driver. ``--report FILE`` prints a saved ``--json`` again.
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"  # keep Ray on 127.0.0.1
 os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -89,7 +90,12 @@ def main() -> int:
     p.add_argument("--arch", default="gcn")
     p.add_argument("--rounds", type=int, default=8)
     p.add_argument("--json", default=None, help="also write the figures to this JSON file")
+    p.add_argument("--report", default=None, help="measure nothing: print this JSON's figures")
     args = p.parse_args()
+    if args.report:
+        saved = json.loads(Path(args.report).read_text())
+        report(saved["rows"], saved["load_average"], saved.get("what", "?"), None)
+        return 0
     load = os.getloadavg()
     home = tempfile.mkdtemp(prefix="ray")
     os.environ["HOME"] = os.environ["RAY_TMPDIR"] = home
@@ -106,12 +112,25 @@ def main() -> int:
     finally:
         ray.shutdown()
         cluster.shutdown()
+    report(rows, load, f"{args.repr}+{args.arch} on {args.task} N={args.agents}", args.json)
+    return 0
+
+
+def report(rows: list[dict[str, float]], load: Any, what: str, path: str | None) -> None:
+    """Print the measurements and the predictions (and write them to ``path``).
+
+    Prediction: with ``R`` runners, a core each, a rollout takes ``a + b / R`` seconds on the
+    busiest runner (``b`` the work that splits over the runners, ``a`` what every runner pays
+    whatever its share: per-step module calls, RLlib's per-sample overhead), fitted to the two
+    measurements; an iteration adds the serial update, measured as iteration minus sampling.
+    """
     one, two = rows
     speedup = two["sampling_agent_steps_per_s"] / one["sampling_agent_steps_per_s"]
     rollout = two["agent_steps_per_round"]
-    sample_one = one["busiest_runner_cpu_s"]  # a whole rollout on one runner, on its own core
+    split_part = 2 * (one["busiest_runner_cpu_s"] - two["busiest_runner_cpu_s"])
+    fixed = max(one["busiest_runner_cpu_s"] - split_part, 0.0)
     update = statistics.mean(r["update_s"] for r in rows)
-    print(f"{args.repr}+{args.arch} on {args.task} N={args.agents}, rollout {rollout} agent-steps")
+    print(f"{what}, rollout {rollout} agent-steps")
     print(f"load average before: {load[0]:.2f} (1 min), {os.cpu_count()} CPUs")
     print(
         "| env runners | sampling agent-steps/s (wall) | rollout wall, s | rollout CPU, s "
@@ -124,35 +143,29 @@ def main() -> int:
             f"{r['sample_cpu_s']:.2f} | {r['busiest_runner_cpu_s']:.2f} | "
             f"{r['iteration_s']:.2f} |"
         )
-    split = one["busiest_runner_cpu_s"] / two["busiest_runner_cpu_s"]
+    ratio = one["busiest_runner_cpu_s"] / two["busiest_runner_cpu_s"]
     print(
-        f"sampling speed-up 1 -> 2 runners: {speedup:.2f}x wall on this machine, {split:.2f}x "
-        f"on the busiest runner's CPU time (a core per runner); serial update: {update:.2f} s"
+        f"sampling speed-up 1 -> 2 runners: {speedup:.2f}x wall on this machine, {ratio:.2f}x "
+        f"on the busiest runner's CPU time (a core per runner); per rollout: {split_part:.3f} s "
+        f"that splits over the runners, {fixed:.3f} s that every runner pays; serial update "
+        f"{update:.2f} s"
     )
     predictions = {}
     for runners in (16, 64):
-        iteration = sample_one / runners + update
-        predictions[runners] = rollout / iteration
+        sample = fixed + split_part / runners
+        predictions[runners] = {
+            "sampling_agent_steps_per_s": rollout / sample,
+            "training_agent_steps_per_s": rollout / (sample + update),
+        }
         print(
-            f"predicted {runners} runners (a core each, sampling split evenly, serial update): "
-            f"{rollout / (sample_one / runners):.0f} sampling agent-steps/s, "
-            f"{predictions[runners]:.0f} training agent-steps/s (ceiling {rollout / update:.0f})"
+            f"predicted {runners} runners (a core each): {rollout / sample:.0f} sampling "
+            f"agent-steps/s, {rollout / (sample + update):.0f} training agent-steps/s (the "
+            f"serial update's ceiling: {rollout / update:.0f})"
         )
-    if args.json:
-        Path(args.json).write_text(
-            json.dumps(
-                {
-                    "load_average": load,
-                    "rows": rows,
-                    "speedup": speedup,
-                    "update_s": update,
-                    "predicted": predictions,
-                },
-                indent=2,
-            )
-            + "\n"
-        )
-    return 0
+    if path:
+        payload = {"what": what, "load_average": list(load), "rows": rows}
+        payload |= {"speedup": speedup, "update_s": update, "predicted": predictions}
+        Path(path).write_text(json.dumps(payload, indent=2) + "\n")
 
 
 if __name__ == "__main__":

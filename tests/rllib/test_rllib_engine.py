@@ -132,3 +132,20 @@ def test_ppo_config_maps_onto_rllibs_ppo() -> None:
     }
     assert {key: getattr(config, key) for key in expected} == expected
     assert config.learner_class is glue.SB3AdamLearner
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"num_env_runners": 3}, "more than the rollout's 2 arenas"),
+        ({"device": "cuda"}, "updates on the driver's CPU"),
+    ],
+)
+def test_what_the_engine_cannot_do_is_refused_before_ray_starts(
+    changes: dict[str, Any], message: str, tmp_path: Path
+) -> None:
+    from baselines.train import run
+
+    with pytest.raises(ValueError, match=message):
+        run(rllib_args(tmp_path / "run", **changes))
+    assert not (tmp_path / "run").exists()
