@@ -5,7 +5,7 @@
 
 Trains State+MLP and Tracklets+GCN on navigation N = 3 with each engine (``baselines.train.run``
 in this process, one run at a time, the default ``PPOConfig``, 20 evaluations of 20 episodes),
-keeps each run's record (``results.json``, ``evaluations.csv``) under ``OUT/runs/``, and writes
+keeps each run's record (``results.json``, ``evaluations.csv``) under ``OUT/records/``, and writes
 ``OUT/curves.png`` (sampled and most-likely-action evaluations against agent-steps) and
 ``OUT/summary.md``. A run whose record is finished is not trained again. Ray's files go to a
 temporary HOME.
@@ -36,7 +36,7 @@ def train_missing(out: Path, timesteps: int, seed: int, work: Path) -> None:
     for rep, arch in PAIRS:
         for engine in ENGINES:
             name = f"navigation_N3_{rep}_{arch}_{engine}_s{seed}"
-            record = out / "runs" / name
+            record = out / "records" / name
             if (record / "results.json").exists():
                 if read_json(record / "results.json")["status"] == "done":
                     continue
@@ -64,7 +64,7 @@ def train_missing(out: Path, timesteps: int, seed: int, work: Path) -> None:
 
 
 def plot(out: Path) -> None:
-    """``curves.png`` and ``summary.md`` from the records in ``out/runs``."""
+    """``curves.png`` and ``summary.md`` from the records in ``out/records``."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -72,7 +72,7 @@ def plot(out: Path) -> None:
 
     from baselines.results import read_json
 
-    records = [read_json(p) for p in sorted((out / "runs").glob("*/results.json"))]
+    records = [read_json(p) for p in sorted((out / "records").glob("*/results.json"))]
     fig, axes = plt.subplots(1, len(PAIRS), figsize=(11, 4), sharey=False)
     lines = [
         "| baseline | engine | final metric, sampled | final metric, most likely | "
