@@ -6,7 +6,7 @@ Each is an SB3 ``VecEnvWrapper`` over :func:`vmpe.vector_env` (slots env-major: 
 - :class:`PixelsVecEnv` (``pixels``): the shared RGB image, channel-first, plus one
   agent-identity channel.
 - :class:`SegmentationVecEnv` (``segmentation``): the ground-truth label map as one-hot
-  channels ``[self, teammates, *other roles]``, channel-first.
+  channels ``[self, teammate, *other roles]``, channel-first (``wrappers.segmentation``).
 - :class:`TrackletVecEnv` (``tracklets``): each agent's graph of its K nearest semantic
   tracklets, made per arena by the ``wrappers`` pieces (``ColorDetector``, ``Tracker``,
   ``TrackletGraphs``) exactly as ``wrappers.SemanticTrackletWrapper`` makes them for one env.
@@ -16,7 +16,8 @@ Each is an SB3 ``VecEnvWrapper`` over :func:`vmpe.vector_env` (slots env-major: 
 Agent identity for the CNN baselines: all agents see one image, so each slot gets a binary
 "self" channel (0 or 255): the pixels of the agent's own body. For pixels it is found by exact
 match of the agent's palette colour (vmpe draws without anti-aliasing); for segmentation it is
-the agent's class in the label map. Tracklets carry identity in the "self" role of the node.
+the agent's class in the label map (the "self" channel of
+``wrappers.segmentation``). Tracklets carry identity in the "self" role of the node.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ import numpy as np
 from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
-from wrappers import ColorDetector, Tracker
+from wrappers import ColorDetector, Tracker, segmentation
 from wrappers.ego import EgoResolver
 from wrappers.graph import TrackletGraphs
 from wrappers.stream import TrackletStream, check_drop_rate
@@ -124,57 +125,44 @@ class PixelsVecEnv(_ArenaVecEnv):
 
 
 class SegmentationVecEnv(_ArenaVecEnv):
-    """Ground-truth label map as one-hot channels ``[self, teammates, *other roles]`` (0/255).
+    """The ground-truth label map as each agent's segmentation channels (0/255).
+
+    The representation of :mod:`wrappers.segmentation` (``ego=True``: ``[self, teammate,
+    *other roles]``; ``ego=False``: one channel per role), as ``wrappers.SegmentationWrapper``
+    gives it for one env: arena ``b`` of a vector env seeded with ``s`` matches that wrapper
+    over ``parallel_env`` reset with ``seed=s + b``, bit for bit (tested).
 
     Live frames use the env's label map (``render_labels()``); terminal frames, whose label
     map is gone after the auto-reset, use the exact-colour classes of the terminal image, which
     equal the label map for vmpe's renderer (no anti-aliasing; tested).
     """
 
-    def __init__(self, venv: VecEnv) -> None:
-        _check_vmpe(type(self).__name__, venv)
+    def __init__(self, venv: VecEnv, ego: bool = True) -> None:
+        who = type(self).__name__
+        _check_vmpe(who, venv)
         _, names = venv.render_labels()
         agents = list(venv.possible_agents)
-        self.others = tuple(c for c in names[1:] if c not in agents)
+        self.ego = bool(ego)
+        self.channels = segmentation.channel_names(names, agents, self.ego)
+        self._table = segmentation.channel_table(who, names, agents, self.ego)
         height, width, _ = venv.observation_space.shape
-        channels = 2 + len(self.others)
-        super().__init__(venv, spaces.Box(0, 255, (channels, height, width), np.uint8))
+        space = spaces.Box(0, segmentation.ON, (len(self.channels), height, width), np.uint8)
+        super().__init__(venv, space)
         self.class_names = tuple(names)
         self.detector = ColorDetector(venv.palette, background=venv.background)
         if self.detector.roles != self.class_names[1:]:
             raise ValueError(
-                f"SegmentationVecEnv: palette roles {self.detector.roles} do not match the label "
-                f"classes {self.class_names[1:]}"
+                f"{who}: palette roles {self.detector.roles} do not match the label classes "
+                f"{self.class_names[1:]}"
             )
-        # Channel of each class id per agent: own class -> 0, other agents -> 1, other roles.
-        table = np.full((len(agents), len(names)), -1, dtype=np.int64)
-        for i in range(len(agents)):
-            for c, name in enumerate(names):
-                if name == agents[i]:
-                    table[i, c] = 0
-                elif name in agents:
-                    table[i, c] = 1
-                elif name in self.others:
-                    table[i, c] = 2 + self.others.index(name)
-        self._channel_of = table
 
     def _observe(self, images: np.ndarray, arenas: np.ndarray | None, first: np.ndarray) -> Any:
         if arenas is None:
             labels, _ = self.venv.render_labels()
         else:
             labels = np.stack([self.detector.classify(image) for image in images])
-        return self.one_hot(labels)
-
-    def one_hot(self, labels: np.ndarray) -> np.ndarray:
-        """``(A, H, W)`` class ids to ``(A * N, C, H, W)`` uint8 per-agent one-hot channels."""
-        a, n = labels.shape[0], self.num_agents
-        channels = self.observation_space.shape[0]
-        out = np.zeros((a, n, channels, *labels.shape[1:]), np.uint8)
-        for i in range(n):
-            chan = self._channel_of[i][labels]  # (A, H, W)
-            for c in range(channels):
-                out[:, i, c] = (chan == c).view(np.uint8) * np.uint8(255)
-        return out.reshape(a * n, channels, *labels.shape[1:])
+        out = segmentation.one_hot(labels, self._table, len(self.channels))
+        return out.reshape(-1, *out.shape[2:])
 
 
 class TrackletVecEnv(_ArenaVecEnv):

@@ -1,4 +1,4 @@
-"""``SegmentationWrapper``: the shared image as per-pixel class ids or one-hot channels."""
+"""``SegmentationWrapper``: the shared image as each agent's segmentation channels."""
 
 from __future__ import annotations
 
@@ -9,37 +9,42 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from wrappers import segmentation
 from wrappers.base import ObservationWrapperBase
 from wrappers.color_detector import ColorDetector
 from wrappers.image_source import ImageSource, check_image_source, grab_image, is_image_space
 from wrappers.palette import check_palette, env_palette
+from wrappers.segmentation import BACKGROUND, ON
 
 LabelFn = Callable[[], tuple[np.ndarray, Sequence[str]]]
 """``() -> (labels (H, W) uint8, class names)`` with ``names[0] == "background"``."""
 
-BACKGROUND = "background"
-
 
 class SegmentationWrapper(ObservationWrapperBase):
-    """Replace each agent's observation by a semantic segmentation of the shared image.
+    """Replace each agent's observation by its segmentation of the shared image.
 
-    Classes are ``("background", *palette)``: class 0 is everything that is no palette role.
-    The labels come from the env's ground-truth label map when it has one (``label_fn``, by
-    default ``env.unwrapped.render_labels`` where it exists, as in vmpe), else from colour
-    thresholds of the palette on the shared image. Every agent gets the same values, in an
-    array of its own.
+    The representation is :mod:`wrappers.segmentation`'s, the one the baselines train on
+    (``baselines.representations.SegmentationVecEnv`` gives bit-identical observations):
+    per agent, channels ``("self", "teammate", *other roles)`` (``ego=True``, the default:
+    every agent sees the same image, so a CNN needs them to know which agent it is) or one
+    channel per palette role (``ego=False``), the background in none. The label map of classes
+    ``("background", *palette)`` comes from the env's ground truth when it has one
+    (``label_fn``, by default ``env.unwrapped.render_labels`` where it exists, as in vmpe),
+    else from colour thresholds of the palette on the shared image.
 
-    Observation space of every agent (channel-first):
+    Observation space of every agent (channel-first), with ``C = len(channels)``:
 
-    - ``one_hot=False``: ``Box(0, C - 1, (1, H, W))``, the class ids (uint16 beyond 256
-      classes);
-    - ``one_hot=True``: ``Box(0, on_value, (C, H, W))``, one channel per class. With
-      ``on_value=255`` Stable-Baselines3 treats it as an image (and scales it to [0, 1]).
+    - ``one_hot=True`` (the default): ``Box(0, 255, (C, H, W), uint8)``, 255 where a pixel
+      is of that channel; Stable-Baselines3 treats it as an image (and scales it to [0, 1]);
+    - ``one_hot=False``: ``Box(0, C, (1, H, W))``, ``c + 1`` where a pixel is of channel
+      ``c``, 0 on the background (uint16 beyond 255 channels).
 
     Args:
         env: a PettingZoo ParallelEnv.
         palette: ``{role: (r, g, b)}``; default ``env.unwrapped.palette``.
-        one_hot: one channel per class instead of one channel of class ids.
+        ego: ego-centric channels (each agent's own class must be named like the agent) or
+            absolute classes.
+        one_hot: one channel per category instead of one channel of ids.
         label_fn: ``"auto"`` (the env's ``render_labels`` if any, else colours), ``None``
             (always colours), or a callable ``() -> (labels, names)``.
         image_source: where the image for colour thresholds comes from (see
@@ -47,7 +52,6 @@ class SegmentationWrapper(ObservationWrapperBase):
         tolerance: per-channel colour tolerance of the thresholds.
         image_shape: ``(H, W)``; needed only when neither the observation nor the state space
             is an image space.
-        on_value: the value of a set one-hot entry, 1 to 255.
     """
 
     def __init__(
@@ -55,12 +59,12 @@ class SegmentationWrapper(ObservationWrapperBase):
         env: ParallelEnv,
         palette: Mapping[str, Sequence[int]] | None = None,
         *,
-        one_hot: bool = False,
+        ego: bool = True,
+        one_hot: bool = True,
         label_fn: LabelFn | str | None = "auto",
         image_source: ImageSource = "observation",
         tolerance: int = 0,
         image_shape: tuple[int, int] | None = None,
-        on_value: int = 1,
     ) -> None:
         super().__init__(env)
         who = type(self).__name__
@@ -70,10 +74,12 @@ class SegmentationWrapper(ObservationWrapperBase):
         if BACKGROUND in colours:
             raise ValueError(f"{who}: {BACKGROUND!r} is reserved for class 0; rename that role")
         self.classes: tuple[str, ...] = (BACKGROUND, *colours)
-        if isinstance(on_value, bool) or not isinstance(on_value, (int, np.integer)):
-            raise TypeError(f"{who}: on_value must be an int in 1..255, got {on_value!r}")
-        if not 1 <= on_value <= 255:
-            raise ValueError(f"{who}: on_value must be an int in 1..255, got {on_value!r}")
+        for name, value in (("ego", ego), ("one_hot", one_hot)):
+            if not isinstance(value, (bool, np.bool_)):
+                raise TypeError(f"{who}: {name} must be True or False, got {value!r}")
+        self.ego, self.one_hot = bool(ego), bool(one_hot)
+        self.channels = segmentation.channel_names(self.classes, self.possible_agents, self.ego)
+        self._table = segmentation.channel_table(who, self.classes, self.possible_agents, self.ego)
         if label_fn == "auto":
             fn = getattr(env.unwrapped, "render_labels", None)
             label_fn = fn if callable(fn) else None
@@ -84,8 +90,6 @@ class SegmentationWrapper(ObservationWrapperBase):
             )
         self.label_fn: LabelFn | None = label_fn
         self.image_source = image_source
-        self.one_hot = bool(one_hot)
-        self.on_value = int(on_value)
         self._detector: ColorDetector | None = None
         if label_fn is None:
             check_image_source(who, env, image_source)
@@ -93,16 +97,17 @@ class SegmentationWrapper(ObservationWrapperBase):
         self.height, self.width = self._image_shape(who, image_shape)
         # Class ids fit uint8 up to 256 classes, uint16 beyond (as vmpe's label maps do).
         self.dtype = np.dtype(np.uint8 if len(self.classes) <= 256 else np.uint16)
+        self._ids_dtype = np.dtype(np.uint8 if len(self.channels) <= 255 else np.uint16)
         self._lut_names: tuple[str, ...] | None = None
         self._lut = np.zeros(0, dtype=self.dtype)
-        self._ids = np.arange(len(self.classes), dtype=self.dtype)[:, None, None]
+        self._row = {a: i for i, a in enumerate(self.possible_agents)}
         self.metadata["name"] = f"{self.metadata.get('name', type(env).__name__)}_segmentation"
-        n = len(self.classes)
+        c, shape = len(self.channels), (self.height, self.width)
         for agent in self.possible_agents:
             if self.one_hot:
-                space = spaces.Box(0, self.on_value, (n, self.height, self.width), np.uint8)
+                space = spaces.Box(0, ON, (c, *shape), np.uint8)
             else:
-                space = spaces.Box(0, n - 1, (1, self.height, self.width), self.dtype)
+                space = spaces.Box(0, c, (1, *shape), self._ids_dtype)
             self._observation_spaces[agent] = space
 
     def _image_shape(self, who: str, image_shape: tuple[int, int] | None) -> tuple[int, int]:
@@ -158,14 +163,12 @@ class SegmentationWrapper(ObservationWrapperBase):
         return not self._identity
 
     def _observe(self, obs: Mapping[str, Any]) -> dict[str, np.ndarray]:
-        labels = self.labels(obs)
+        labels = self.labels(obs)[None]
         if self.one_hot:
-            out = (self._ids == labels[None]).view(np.uint8)
-            if self.on_value != 1:
-                out = out * np.uint8(self.on_value)
+            out = segmentation.one_hot(labels, self._table, len(self.channels))[0]
         else:
-            out = labels[None]
-        return {agent: out.copy() for agent in obs}  # each agent its own array
+            out = segmentation.channel_ids(labels, self._table, self._ids_dtype)[0]
+        return {agent: np.ascontiguousarray(out[self._row[agent]]) for agent in obs}
 
     def reset(
         self, seed: int | None = None, options: dict[str, Any] | None = None

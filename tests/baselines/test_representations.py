@@ -9,7 +9,7 @@ import vmpe
 from baselines.config import TASKS
 from baselines.envs import make_vmpe_vec_env
 from baselines.representations import PixelsVecEnv, SegmentationVecEnv, TrackletVecEnv
-from wrappers import SemanticTrackletWrapper
+from wrappers import SegmentationWrapper, SemanticTrackletWrapper
 
 STEPS = 30  # crosses the end of the first 25-step episode
 
@@ -56,7 +56,7 @@ def test_pixel_identity_channel_is_the_agents_body() -> None:
 def test_segmentation_channels_and_terminal_frames() -> None:
     base = vmpe.vector_env("prey_predator_v0", 2, N=3)
     venv = SegmentationVecEnv(base)
-    assert venv.others == ("prey", "obstacle")
+    assert venv.channels == ("self", "teammate", "prey", "obstacle")
     venv.seed(0)
     obs = venv.reset()
     labels, names = base.render_labels()
@@ -71,6 +71,48 @@ def test_segmentation_channels_and_terminal_frames() -> None:
         gt, _ = base.render_labels()
         for b in range(2):
             assert np.array_equal(venv.detector.classify(images[b]), gt[b])
+
+
+def _assert_equal_per_agent(make_env, venv, n: int) -> None:
+    """Arena ``b`` of ``venv`` (seeded 5) gives what ``make_env()`` reset with ``5 + b`` gives,
+    frame by frame, terminal frames included."""
+    arenas, seed = venv.num_arenas, 5
+    venv.seed(seed)
+    batch_obs = venv.reset()
+    steps = _step_all(venv, STEPS, seed=1)
+    for b in range(arenas):
+        env = make_env()
+        obs, _ = env.reset(seed=seed + b)
+        for i in range(n):
+            np.testing.assert_array_equal(obs[f"agent_{i}"], batch_obs[b * n + i])
+        for t, (actions, batch_obs_t, _, dones, infos) in enumerate(steps):
+            obs, *_ = env.step({f"agent_{i}": int(actions[b * n + i]) for i in range(n)})
+            if dones[b * n]:
+                for i in range(n):
+                    terminal = infos[b * n + i]["terminal_observation"]
+                    np.testing.assert_array_equal(obs[f"agent_{i}"], terminal)
+                obs, _ = env.reset()
+                assert t == 24
+            for i in range(n):
+                np.testing.assert_array_equal(obs[f"agent_{i}"], batch_obs_t[b * n + i])
+
+
+SEGMENTATION_CASES = [
+    ("cooperative_navigation_v0", 3, True),
+    ("prey_predator_v0", 3, True),
+    ("cooperative_push_v0", 3, True),
+    ("prey_predator_v0", 6, True),
+    ("cooperative_push_v0", 3, False),
+]
+
+
+@pytest.mark.parametrize(("task", "n", "ego"), SEGMENTATION_CASES)
+def test_segmentation_equals_the_pettingzoo_wrapper(task: str, n: int, ego: bool) -> None:
+    venv = SegmentationVecEnv(vmpe.vector_env(task, 2, N=n), ego=ego)
+    make = lambda: SegmentationWrapper(getattr(vmpe, task).parallel_env(N=n), ego=ego)  # noqa: E731
+    assert make().channels == venv.channels
+    assert make().observation_space("agent_0") == venv.observation_space
+    _assert_equal_per_agent(make, venv, n)
 
 
 @pytest.mark.parametrize(("drop_rate", "unseen"), [(0.0, "keep"), (0.3, "keep"), (0.3, "blank")])

@@ -79,7 +79,11 @@ def test_mpe2_vector_observations_need_another_image_source() -> None:
 
 def test_mpe2_segmentation_from_colours() -> None:
     env = simple_spread_v4.parallel_env(N=3, render_mode="rgb_array", max_cycles=5)
-    seg = SegmentationWrapper(env, MPE2_PALETTE, image_source="render", image_shape=(700, 700))
+    with pytest.raises(ValueError, match="ego=True needs a class named like each agent"):
+        SegmentationWrapper(env, MPE2_PALETTE, image_source="render", image_shape=(700, 700))
+    seg = SegmentationWrapper(
+        env, MPE2_PALETTE, ego=False, one_hot=False, image_source="render", image_shape=(700, 700)
+    )
     obs, _ = seg.reset(seed=0)
     labels = obs["agent_0"][0]
     assert seg.classes == ("background", "agent", "landmark")

@@ -29,8 +29,9 @@ def assert_agents_own(observations: dict[str, Any]) -> None:
 WRAPPERS = {
     "tracklets dict": lambda env: SemanticTrackletWrapper(env),
     "tracklets box": lambda env: SemanticTrackletWrapper(env, obs_format="box"),
-    "segmentation ids": lambda env: SegmentationWrapper(env),
-    "segmentation one-hot": lambda env: SegmentationWrapper(env, one_hot=True),
+    "segmentation ids": lambda env: SegmentationWrapper(env, one_hot=False),
+    "segmentation one-hot": lambda env: SegmentationWrapper(env),
+    "segmentation absolute": lambda env: SegmentationWrapper(env, ego=False),
     "segmentation colours": lambda env: SegmentationWrapper(env, label_fn=None),
 }
 
