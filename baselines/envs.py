@@ -5,13 +5,13 @@
   (``baselines.representations``).
 - :func:`make_pettingzoo_vec_env`: any PettingZoo ``ParallelEnv`` whose agents share spaces,
   through SuperSuit's ``pettingzoo_env_to_vec_env_v1`` and ``concat_vec_envs_v1``; wrap the env
-  first with :class:`PixelObservation` (pixels with an agent-indicator plane) or with
+  first with :class:`PixelObservation` (pixels with the agent's identity plane) or with
   ``wrappers.SemanticTrackletWrapper`` (tracklets).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import cv2
@@ -25,8 +25,12 @@ from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
 import vmpe
 from baselines.config import EPISODE_STEPS, REPRS, TASKS
 from baselines.representations import PixelsVecEnv, SegmentationVecEnv, StateVecEnv, TrackletVecEnv
+from wrappers import ColorDetector, Tracker
 from wrappers.base import ObservationWrapperBase
+from wrappers.ego import EgoFn, EgoResolver
+from wrappers.identity import identity_plane
 from wrappers.image_source import ImageSource, check_image_source, grab_image
+from wrappers.palette import env_palette
 
 
 def task_module_name(task: str) -> str:
@@ -98,54 +102,122 @@ def make_vmpe_vec_env(
 
 
 class PixelObservation(ObservationWrapperBase):
-    """Each agent observes the shared image, resized, channel-first, plus an indicator plane.
+    """Each agent observes the shared image, resized, channel-first, plus its identity plane.
 
-    For PettingZoo envs this project did not write. The agent indicator is a constant plane of
-    value ``round(255 * (i + 1) / n)`` for the ``i``-th of ``n`` possible agents (SuperSuit's
-    ``agent_indicator_v0`` idea as one channel), since such envs may draw all agents alike.
-    Infos get ``TimeLimit.truncated`` so SB3 bootstraps truncated episodes.
+    For PettingZoo envs this project did not write. The identity plane is the one the vmpe
+    baselines use (``wrappers.identity.identity_plane``; on a vmpe env this wrapper gives what
+    ``baselines.representations.PixelsVecEnv`` gives, tested): 255 on the agent's own body.
+    Where every agent's own role (by ``ego``) is a ``single`` role of the detector, the agent
+    has a colour of its own and the plane is that colour's pixels. Otherwise (mpe2 draws all
+    agents alike) the body is found from the tracker's own node, as there is no ground truth:
+    ``detector``, ``tracker`` and ``ego`` run on the resized image, and the agent's own track
+    gives its role, hence colour, and its position; an agent whose own track is unknown or not
+    seen in the frame gets an empty plane. Infos get ``TimeLimit.truncated`` so SB3 bootstraps
+    truncated episodes.
 
     Args:
         env: a PettingZoo ParallelEnv.
         image_source: ``"render"`` (``env.render()``, render_mode ``"rgb_array"``),
             ``"observation"`` or ``"state"``, or a callable ``(env, observations) -> image``.
         image_size: side of the square image after resizing (OpenCV, area interpolation).
+        detector: a ``wrappers.ColorDetector`` whose palette holds the colours of the agents'
+            bodies; default ``ColorDetector(env.unwrapped.palette, single=...)`` with the roles
+            named like an agent as single objects (vmpe).
+        ego: which track is each agent, as ``wrappers.SemanticTrackletWrapper``'s ``ego``:
+            ``None`` (the role named like the agent), a mapping ``agent -> role``, or a callable
+            such as ``wrappers.ego_by_order(role, env.possible_agents)`` (mpe2).
+        tracker: the tracker (default ``wrappers.Tracker()``); it is reset on ``reset()``.
     """
 
     def __init__(
-        self, env: ParallelEnv, image_source: ImageSource = "render", image_size: int = 84
+        self,
+        env: ParallelEnv,
+        image_source: ImageSource = "render",
+        image_size: int = 84,
+        *,
+        detector: ColorDetector | None = None,
+        ego: Mapping[str, str] | EgoFn | None = None,
+        tracker: Tracker | None = None,
     ) -> None:
         super().__init__(env)
-        check_image_source(type(self).__name__, env, image_source)
+        who = type(self).__name__
+        check_image_source(who, env, image_source)
+        if detector is None:
+            palette = env_palette(
+                who, env, "; pass detector=wrappers.ColorDetector({role: (r, g, b)}) and ego"
+            )
+            detector = ColorDetector(
+                palette, single=[a for a in self.possible_agents if a in palette]
+            )
+        if not isinstance(detector, ColorDetector):
+            raise TypeError(
+                f"{who}: detector must be a wrappers.ColorDetector (the identity plane needs its "
+                f"colours), got {type(detector).__name__}"
+            )
+        if tracker is not None and not isinstance(tracker, Tracker):
+            raise TypeError(f"{who}: tracker must be a wrappers.Tracker, got {tracker!r}")
         self.image_source = image_source
         self.image_size = int(image_size)
+        self.detector = detector
+        self.tracker = Tracker() if tracker is None else tracker
+        self._ego = EgoResolver(who, ego, self.possible_agents, detector.roles)
+        self._row = {a: i for i, a in enumerate(self.possible_agents)}
+        # Agents whose own role is a single object need no tracking: their colour is theirs.
+        roles = [self._ego.role_of.get(a) for a in self.possible_agents]
+        own = all(r is not None and r in detector.single for r in roles)
+        self._own_role: list[str] | None = roles if own else None  # type: ignore[assignment]
         space = spaces.Box(0, 255, (4, self.image_size, self.image_size), np.uint8)
-        n = len(self.possible_agents)
-        self._plane = {a: round(255 * (i + 1) / n) for i, a in enumerate(self.possible_agents)}
         self._observation_spaces = dict.fromkeys(self.possible_agents, space)
 
-    def _convert(self, obs: dict[str, Any]) -> dict[str, np.ndarray]:
+    def _convert(self, obs: dict[str, Any], first: bool) -> dict[str, np.ndarray]:
         if not obs:
             return {}
         image = grab_image(type(self).__name__, self.env, self.image_source, obs)
         size = (self.image_size, self.image_size)
-        image = cv2.resize(image, size, interpolation=cv2.INTER_AREA).transpose(2, 0, 1)
+        image = cv2.resize(image, size, interpolation=cv2.INTER_AREA)
+        own = self._own_bodies(image, first)
+        channels = image.transpose(2, 0, 1)
         out = {}
         for agent in obs:
-            frame = np.empty((4, *size), np.uint8)
-            frame[:3] = image
-            frame[3] = self._plane[agent]
+            frame = np.zeros((4, *size), np.uint8)
+            frame[:3] = channels
+            role, xy = own[self._row[agent]]
+            if role is not None:
+                frame[3] = identity_plane(
+                    image,
+                    self.detector.palette[role],
+                    xy,
+                    tolerance=self.detector.tolerance,
+                    connectivity=self.detector.connectivity,
+                )
             out[agent] = frame
+        return out
+
+    def _own_bodies(self, image: np.ndarray, first: bool) -> list[tuple[str | None, Any]]:
+        """Per possible agent, the role of its own body and its position (``None`` for a role
+        of its own), or ``(None, None)`` when its own track is unknown or not seen."""
+        if self._own_role is not None:  # every agent has a single role of its own
+            return [(role, None) for role in self._own_role]
+        if first:
+            self.tracker.reset()
+        state = self.tracker.update(self.detector(image))
+        out: list[tuple[str | None, Any]] = []
+        for track in self._ego.resolve(state).tolist():
+            if track < 0 or not state.seen[track]:
+                out.append((None, None))
+                continue
+            role = state.role_names[state.role[track]]
+            out.append((role, None if role in self.detector.single else state.xy[track]))
         return out
 
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
         obs, infos = self.env.reset(seed=seed, options=options)
-        return self._convert(obs), infos
+        return self._convert(obs, first=True), infos
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, ...]:
         obs, rewards, terminations, truncations, infos = self.env.step(actions)
         return (
-            self._convert(obs),
+            self._convert(obs, first=False),
             rewards,
             terminations,
             truncations,

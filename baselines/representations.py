@@ -14,10 +14,10 @@ Each is an SB3 ``VecEnvWrapper`` over :func:`vmpe.vector_env` (slots env-major: 
   ``vmpe.vector_env(obs_type="state")``, unchanged.
 
 Agent identity for the CNN baselines: all agents see one image, so each slot gets a binary
-"self" channel (0 or 255): the pixels of the agent's own body. For pixels it is found by exact
-match of the agent's palette colour (vmpe draws without anti-aliasing); for segmentation it is
-the agent's class in the label map (the "self" channel of
-``wrappers.segmentation``). Tracklets carry identity in the "self" role of the node.
+"self" channel (0 or 255): the pixels of the agent's own body. For pixels it is
+``wrappers.identity.identity_plane`` of the agent's palette colour (exact: vmpe draws without
+anti-aliasing); for segmentation it is the agent's class in the label map (the "self" channel
+of ``wrappers.segmentation``). Tracklets carry identity in the "self" role of the node.
 """
 
 from __future__ import annotations
@@ -31,6 +31,7 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 from wrappers import ColorDetector, Tracker, segmentation
 from wrappers.ego import EgoResolver
 from wrappers.graph import TrackletGraphs
+from wrappers.identity import identity_plane
 from wrappers.stream import TrackletStream, check_drop_rate
 
 
@@ -106,21 +107,26 @@ def _slot(out: Any, k: int) -> Any:
 
 
 class PixelsVecEnv(_ArenaVecEnv):
-    """RGB image, channel-first, and the agent's "self" mask: ``(slots, 4, H, W)`` uint8."""
+    """RGB image, channel-first, and the agent's identity plane: ``(slots, 4, H, W)`` uint8.
+
+    The identity plane is ``wrappers.identity.identity_plane`` of the agent's own palette
+    colour: 255 on exactly its body's pixels (vmpe draws every agent in its own colour, without
+    anti-aliasing), as ``baselines.envs.PixelObservation`` gives it for one env.
+    """
 
     def __init__(self, venv: VecEnv) -> None:
         _check_vmpe(type(self).__name__, venv)
         height, width, _ = venv.observation_space.shape
         super().__init__(venv, spaces.Box(0, 255, (4, height, width), np.uint8))
-        colours = [venv.palette[a] for a in venv.possible_agents]
-        self._colours = np.array(colours, dtype=np.uint8)[None, :, None, None, :]
+        self._colours = [venv.palette[a] for a in venv.possible_agents]
 
     def _observe(self, images: np.ndarray, arenas: np.ndarray | None, first: np.ndarray) -> Any:
         a, n = images.shape[0], self.num_agents
         out = np.empty((a, n, 4, *images.shape[1:3]), np.uint8)
         out[:, :, :3] = images.transpose(0, 3, 1, 2)[:, None]
-        own = np.all(images[:, None] == self._colours, axis=-1)
-        out[:, :, 3] = own.view(np.uint8) * np.uint8(255)
+        for j in range(a):
+            for i, colour in enumerate(self._colours):
+                out[j, i, 3] = identity_plane(images[j], colour)
         return out.reshape(a * n, 4, *images.shape[1:3])
 
 

@@ -7,7 +7,7 @@ import pytest
 
 import vmpe
 from baselines.config import TASKS
-from baselines.envs import make_vmpe_vec_env
+from baselines.envs import PixelObservation, make_vmpe_vec_env
 from baselines.representations import PixelsVecEnv, SegmentationVecEnv, TrackletVecEnv
 from wrappers import SegmentationWrapper, SemanticTrackletWrapper
 
@@ -113,6 +113,14 @@ def test_segmentation_equals_the_pettingzoo_wrapper(task: str, n: int, ego: bool
     assert make().channels == venv.channels
     assert make().observation_space("agent_0") == venv.observation_space
     _assert_equal_per_agent(make, venv, n)
+
+
+@pytest.mark.parametrize("task", ["prey_predator_v0", "cooperative_push_v0"])
+def test_pixels_equal_the_generic_path(task: str) -> None:
+    venv = PixelsVecEnv(vmpe.vector_env(task, 2, N=3))
+    env_fn = getattr(vmpe, task).parallel_env
+    make = lambda: PixelObservation(env_fn(N=3), image_source="observation")  # noqa: E731
+    _assert_equal_per_agent(make, venv, 3)
 
 
 @pytest.mark.parametrize(("drop_rate", "unseen"), [(0.0, "keep"), (0.3, "keep"), (0.3, "blank")])
