@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from vmpe_tasks import TASKS, make_task
 from wrappers_testing import PALETTE, draw_scene
 
 from wrappers import ColorDetector, Detections, typical_areas
@@ -254,3 +255,67 @@ def test_connected_components_matches_opencv_and_restores_the_thread_count(threa
         assert cv2.getNumThreads() == expected_threads
     finally:
         cv2.setNumThreads(before)
+
+
+def obvious_detections(detector: ColorDetector, image: np.ndarray) -> list[tuple]:
+    """What ``detector`` finds, computed the obvious way: ``(role index, x, y)``, sorted.
+
+    Per role, the pixels within ``tolerance`` of its colour; a ``single`` role is one detection
+    at their mean, any other role one per connected blob at its centroid; blobs under
+    ``min_area`` are left out.
+    """
+    out = []
+    for k, (role, colour) in enumerate(detector.palette.items()):
+        low = np.clip(np.subtract(colour, detector.tolerance), 0, 255).astype(np.uint8)
+        high = np.clip(np.add(colour, detector.tolerance), 0, 255).astype(np.uint8)
+        mask = cv2.inRange(image, low, high)
+        if role in detector.single:
+            m = cv2.moments(mask, binaryImage=True)
+            if m["m00"] >= detector.min_area:
+                out.append((k, m["m10"] / m["m00"], m["m01"] / m["m00"]))
+            continue
+        n, _, stats, centroids = cv2.connectedComponentsWithStats(
+            mask, connectivity=detector.connectivity
+        )
+        for j in range(1, n):
+            if stats[j, cv2.CC_STAT_AREA] >= detector.min_area:
+                out.append((k, float(centroids[j, 0]), float(centroids[j, 1])))
+    return sorted(out)
+
+
+def obvious_classes(detector: ColorDetector, image: np.ndarray) -> np.ndarray:
+    """Per-pixel class ids, the obvious way: one colour test per role."""
+    labels = np.zeros(image.shape[:2], detector.class_dtype)
+    for k, colour in enumerate(detector.palette.values(), start=1):
+        low = np.clip(np.subtract(colour, detector.tolerance), 0, 255).astype(np.uint8)
+        high = np.clip(np.add(colour, detector.tolerance), 0, 255).astype(np.uint8)
+        labels[cv2.inRange(image, low, high) > 0] = k
+    return labels
+
+
+@pytest.mark.parametrize("n", [3, 6])
+@pytest.mark.parametrize("task", TASKS)
+def test_the_fast_detector_finds_what_the_obvious_one_finds(task: str, n: int) -> None:
+    # Bit-identical positions and roles (the order is the detector's own) on random episodes.
+    env = make_task(task, N=n)
+    palette, agents = env.unwrapped.palette, env.possible_agents
+    detectors = [
+        ColorDetector(palette, background=env.unwrapped.background, single=agents),
+        ColorDetector(palette),
+        ColorDetector(palette, background=None, connectivity=4, min_area=3),
+        ColorDetector(palette, tolerance=2, single=agents[:1]),
+    ]
+    rng = np.random.default_rng(n)
+    obs, _ = env.reset(seed=n)
+    for _ in range(150):
+        if not env.agents:
+            obs, _ = env.reset()
+        image = obs[agents[0]]
+        for detector in detectors:
+            found = detector(image)
+            xy = found.xy.tolist()
+            assert sorted((int(r), *p) for r, p in zip(found.roles, xy, strict=True)) == (
+                obvious_detections(detector, image)
+            )
+            assert np.array_equal(detector.classify(image), obvious_classes(detector, image))
+        obs, *_ = env.step({a: int(rng.integers(5)) for a in env.agents})
