@@ -14,15 +14,17 @@ TrackState -> TrackletGraphs -> per-agent K-nearest graph``. Typical use::
     # The default detector also knows that each agent colour is one object (faster, and
     # robust to occluders): ColorDetector(palette, single=env.possible_agents).
     tracklets = SemanticTrackletWrapper(nav.parallel_env(N=6))
-    segmentation = SegmentationWrapper(nav.parallel_env(N=6), one_hot=True)
+    # Each agent's [self, teammate, *other roles] channels, 0 or 255 (wrappers.segmentation).
+    segmentation = SegmentationWrapper(nav.parallel_env(N=6))
 
 For an env without one colour per agent (mpe2, say), give a palette per role and
-``ego=ego_by_order(role, env.possible_agents)``; for images from ``env.render()`` pass
-``image_source="render"``.
+``ego=ego_by_order(role, env.possible_agents)`` (segmentation: ``ego=False``, absolute classes);
+for images from ``env.render()`` pass ``image_source="render"``.
 
 The names below are the public API. The building blocks the wrappers are made of stay importable
 from their own modules (``wrappers.tracker.init_tracks``, ``wrappers.graph.TrackletGraphs``,
-``wrappers.stream.TrackletStream``, ``wrappers.ego.EgoResolver``, ...).
+``wrappers.stream.TrackletStream``, ``wrappers.ego.EgoResolver``, the segmentation channels of
+``wrappers.segmentation``, the CNN identity plane of ``wrappers.identity``, ...).
 """
 
 from wrappers.color_detector import ColorDetector, typical_areas
