@@ -337,7 +337,8 @@ def random_reference(
 
     out: dict[tuple[str, int], tuple[float, float]] = {}
     for task, n in tier.cells:
-        venv = make_vmpe_vec_env(task, tier.eval_episodes, representation="pixels", N=n)
+        # Random actions ignore what they see: the state vectors skip the rendering.
+        venv = make_vmpe_vec_env(task, tier.eval_episodes, representation="state", N=n)
         n_actions = int(venv.action_space.n)
         per_seed = []
         for s in tier.seeds:

@@ -105,8 +105,8 @@ class NavigationScenario(Scenario):
         agents = rng.uniform(-r, r, (n, 2))
         if self.per_agent_form:
             return np.concatenate([agents, rng.uniform(-r, r, (n, 2))])
-        samples = poisson_disc(rng, 2 * r, 2 * r, LANDMARK_SPACING)
-        while len(samples) < n:
+        samples = np.empty((0, 2))
+        while len(samples) < n:  # PIC redraws a sample with too few points
             samples = poisson_disc(rng, 2 * r, 2 * r, LANDMARK_SPACING)
         landmarks = samples[rng.choice(len(samples), n, replace=False)] - r
         return np.concatenate([agents, landmarks])
