@@ -11,8 +11,6 @@ from wrappers.blob_split import split_blob
 from wrappers.detections import Detections
 from wrappers.palette import RGB, check_color, check_palette, check_separated
 
-_MAX_BIT_ROLES = 63  # role bits live in one uint64 per pixel; bit 63 is never used
-
 SINGLE_THREAD_PIXELS = 1 << 16
 """Images of up to this many pixels are labelled on one OpenCV thread: see
 ``connected_components``."""
@@ -39,11 +37,11 @@ class ColorDetector:
     Args:
         palette: ``{role name: (r, g, b)}``; the order defines the role indices.
         tolerance: per-channel colour tolerance, ``0`` (exact, for renderers without
-            anti-aliasing) to 127. Palettes of more than 63 roles need ``tolerance=0`` (their
-            pixels are looked up by exact colour).
+            anti-aliasing) to 127.
         min_area: blobs with fewer pixels are ignored.
-        background: the background colour, skipped before classification (a fast path: most
-            pixels are background); ``None`` classifies every pixel.
+        background: the background colour, checked to be more than ``2 * tolerance`` from every
+            role's colour, so that no background pixel can be read as a role; ``None``: no
+            check.
         single: roles with at most one object each.
         connectivity: 4 or 8, the pixel neighbourhood that joins a blob.
         split_area: ``{role: pixels of one object as drawn}`` for roles whose objects can overlap
@@ -70,11 +68,6 @@ class ColorDetector:
             raise TypeError(f"{who}: tolerance must be an int in 0..127, got {tolerance!r}")
         if not 0 <= tolerance <= 127:
             raise ValueError(f"{who}: tolerance must be an int in 0..127, got {tolerance!r}")
-        if len(colours) > _MAX_BIT_ROLES and tolerance:
-            raise ValueError(
-                f"{who}: palette has {len(colours)} roles with tolerance={tolerance}; allowed: "
-                f"at most {_MAX_BIT_ROLES} roles with a tolerance, any number with tolerance=0"
-            )
         if isinstance(min_area, bool) or not isinstance(min_area, (int, np.integer)):
             raise TypeError(f"{who}: min_area must be an int >= 1, got {min_area!r}")
         if min_area < 1:
@@ -133,34 +126,10 @@ class ColorDetector:
         if background is not None:
             self.background = check_color(who, "background", background)
             check_separated(who, {**colours, "background": self.background}, self.tolerance)
-            bg = np.array(self.background, dtype=np.int64)
-            self._bg_lo = np.clip(bg - self.tolerance, 0, 255).astype(np.uint8)
-            self._bg_hi = np.clip(bg + self.tolerance, 0, 255).astype(np.uint8)
-            # The background as one int32 RGBA pixel (opaque), for the exact-colour test.
-            self._bg_rgba = int(np.array([*self.background, 255], np.uint8).view(np.int32)[0])
-        # Beyond 63 roles (exact colours only): sorted 24-bit colour keys, looked up by bisection.
-        self._keys: np.ndarray | None = None
-        if len(colours) > _MAX_BIT_ROLES:
-            packed = np.array(
-                [(r << 16) | (g << 8) | b for r, g, b in colours.values()], dtype=np.int64
-            )
-            order = np.argsort(packed)
-            self._keys = packed[order]
-            self._key_class = (order + 1).astype(self.class_dtype)
-        # Per-channel lookup tables of role bits: a pixel's roles are the AND of its three
-        # channels' entries, so classification costs three gathers whatever the palette size.
-        # Up to 8 roles fit uint8 bits, read back through a 256-entry table.
-        small = len(colours) <= 8
-        self._channel_bits = np.zeros((3, 256), dtype=np.uint8 if small else np.uint64)
-        bit_colours = colours.values() if self._keys is None else ()
-        for k, colour in enumerate(bit_colours):
-            for c in range(3):
-                lo, hi = max(0, colour[c] - self.tolerance), min(255, colour[c] + self.tolerance)
-                self._channel_bits[c, lo : hi + 1] |= self._channel_bits.dtype.type(1 << k)
-        self._bit_lut: np.ndarray | None = None
-        if small:
-            self._bit_lut = np.zeros(256, dtype=np.uint8)
-            self._bit_lut[1 << np.arange(len(colours))] = np.arange(1, len(colours) + 1)
+        # Each role's colour box: the pixels within ``tolerance`` of its colour in every channel.
+        rgb = np.array(list(colours.values()), dtype=np.int64).reshape(-1, 3)
+        self._low = np.clip(rgb - self.tolerance, 0, 255).astype(np.uint8)
+        self._high = np.clip(rgb + self.tolerance, 0, 255).astype(np.uint8)
         self._empty = Detections.empty(self.roles)
         self._none = np.zeros(0, dtype=np.int32)
         self._none_cls = np.zeros(0, dtype=self.class_dtype)
@@ -172,73 +141,33 @@ class ColorDetector:
             f"single={sorted(self.single)!r}, connectivity={self.connectivity})"
         )
 
-    def _classify_sparse(
-        self, image: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Flat indices, columns, rows and class ids (1 + role index) of the role pixels."""
-        _check_image(type(self).__name__, image)
-        if not image.flags.c_contiguous:
-            image = np.ascontiguousarray(image)
-        if self.background is None:
-            height, width = image.shape[:2]
-            idx = np.arange(height * width)
-            y, x = np.divmod(idx, width)
-        else:
-            # Most pixels are background: keep the others only, as (x, y) points. (Array methods
-            # such as ``take`` here skip numpy's Python-level dispatch: this runs every frame.)
-            points = cv2.findNonZero(self._foreground(image))
-            if points is None:
-                return self._none, self._none, self._none, self._none_cls
-            points = points.reshape(-1, 2)  # (N, 1, 2) in some OpenCV versions
-            x, y = points[:, 0], points[:, 1]
-            idx = y * image.shape[1] + x
-        px = image.reshape(-1, 3).take(idx, axis=0)
-        if self._keys is not None:
-            cls = self._lookup_keys(px)
-            keep = cls > 0
-            return idx[keep], x[keep], y[keep], cls[keep]
-        tables = self._channel_bits
-        bits = tables[0].take(px[:, 0])
-        bits &= tables[1].take(px[:, 1])
-        bits &= tables[2].take(px[:, 2])
-        # Tolerance boxes are disjoint (checked at construction), so at most one bit is set.
-        cls = self._bits_to_class(bits)
-        if np.count_nonzero(cls) < cls.size:  # some pixels have no role's colour
-            keep = cls > 0
-            idx, x, y, cls = idx[keep], x[keep], y[keep], cls[keep]
-        return idx, x, y, cls
-
-    def _foreground(self, image: np.ndarray) -> np.ndarray:
-        """``(H, W)`` uint8, nonzero where a pixel is not the background."""
-        if self.tolerance:
-            return cv2.bitwise_not(cv2.inRange(image, self._bg_lo, self._bg_hi))
-        # Exact background: each pixel as one int32 (RGBA) against the background's, a
-        # fraction of the cost of a three-channel range test.
-        pixels = cv2.cvtColor(image, cv2.COLOR_RGB2RGBA).view(np.int32)
-        return np.not_equal(pixels, self._bg_rgba).view(np.uint8)[..., 0]
-
-    def _lookup_keys(self, px: np.ndarray) -> np.ndarray:
-        """Class id of each ``(N, 3)`` pixel by exact colour (palettes beyond 63 roles)."""
-        assert self._keys is not None
-        p = px.astype(np.int64)
-        key = (p[:, 0] << 16) | (p[:, 1] << 8) | p[:, 2]
-        at = np.minimum(np.searchsorted(self._keys, key), self._keys.size - 1)
-        return np.where(self._keys[at] == key, self._key_class[at], 0).astype(self.class_dtype)
-
-    def _bits_to_class(self, bits: np.ndarray) -> np.ndarray:
-        """Class id of each single-bit role mask, 0 for no bit."""
-        if self._bit_lut is not None:
-            return self._bit_lut.take(bits)
-        # The exponent frexp gives for 2**k is k + 1.
-        return np.frexp(bits.astype(np.float64))[1].astype(np.uint8)
-
     def classify(self, image: np.ndarray) -> np.ndarray:
         """Per-pixel class ids ``(H, W)``: 0 for no role, ``i`` for ``roles[i - 1]``.
 
         ``uint8``, or ``uint16`` for palettes of 256 roles or more (``class_dtype``).
         """
-        idx, _, _, cls = self._classify_sparse(image)
-        return self._label_image(idx, cls, image.shape[:2])
+        _check_image(type(self).__name__, image)
+        image = np.ascontiguousarray(image)  # as OpenCV takes it
+        labels = np.zeros(image.shape[:2], dtype=self.class_dtype)
+        for c, (low, high) in enumerate(zip(self._low, self._high, strict=True), start=1):
+            labels[cv2.inRange(image, low, high).view(bool)] = c
+        return labels
+
+    def _role_pixels(
+        self, image: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Flat indices, columns, rows and class ids (1 + role index) of the role pixels, in
+        raster order."""
+        labels = self.classify(image)
+        points = cv2.findNonZero(
+            labels if labels.dtype == np.uint8 else (labels > 0).view(np.uint8)
+        )
+        if points is None:
+            return self._none, self._none, self._none, self._none_cls
+        points = points.reshape(-1, 2)  # (N, 1, 2) in some OpenCV versions
+        x, y = points[:, 0], points[:, 1]
+        idx = y * image.shape[1] + x
+        return idx, x, y, labels.reshape(-1).take(idx)
 
     def _label_image(self, idx: np.ndarray, cls: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
         """``(H, W)`` class ids: ``cls`` at flat indices ``idx``, 0 elsewhere."""
@@ -272,7 +201,7 @@ class ColorDetector:
 
     def _blobs(self, image: np.ndarray) -> tuple[np.ndarray, ...] | None:
         """Label, x, y of each role pixel; area, coordinate sums, class id, kept flag per label."""
-        idx, x, y, cls = self._classify_sparse(image)
+        idx, x, y, cls = self._role_pixels(image)
         if cls.size == 0:
             return None
         if self._has_single:
@@ -334,6 +263,7 @@ class ColorDetector:
         Pixels of class 0 are left out (label 0).
         """
         labels = self._label_image(idx, cls, shape)
+        # Kept: this one labelling (split where roles touch) fixes the detection order tracks use.
         # One pass over all roles' pixels at once; only blobs where two roles touch need a
         # second, per-role pass. OpenCV labels 8-bit images: wider class ids go in as a mask.
         binary = labels if labels.dtype == np.uint8 else (labels > 0).view(np.uint8)

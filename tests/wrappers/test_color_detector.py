@@ -123,27 +123,6 @@ def test_empty_frame_and_no_background_mode() -> None:
     assert a.labels == b.labels and np.allclose(a.xy, b.xy)
 
 
-@settings(max_examples=30, deadline=None)
-@given(st.integers(0, 2**32 - 1), st.sampled_from([(255, 255, 255), (0, 0, 0), (30, 200, 90)]))
-def test_background_shortcut_changes_no_class(seed: int, background: tuple[int, int, int]) -> None:
-    # Pixels one step off the background in one channel, the background itself, palette colours
-    # and random colours: skipping the background first must give the classes of a full pass.
-    rng = np.random.default_rng(seed)
-    near = [
-        np.clip(np.add(background, s * d), 0, 255) for s in (1, -1) for d in np.eye(3, dtype=int)
-    ]
-    choices = np.array([background, *near, *PALETTE.values()], dtype=np.uint8)
-    image = choices[rng.integers(len(choices), size=(40, 50))]
-    image[rng.random((40, 50)) < 0.1] = rng.integers(0, 256, (3,), dtype=np.uint8)
-    palette = {r: c for r, c in PALETTE.items() if c != background}
-    for tolerance in (0, 1):
-        if tolerance:
-            palette = {r: c for r, c in palette.items() if max(abs(np.subtract(c, background))) > 3}
-        fast = ColorDetector(palette, tolerance=tolerance, background=background)
-        full = ColorDetector(palette, tolerance=tolerance, background=None)
-        assert np.array_equal(fast.classify(image), full.classify(image))
-
-
 def test_classify_gives_palette_class_ids() -> None:
     image = draw_scene(np.array([[20.0, 20.0]]), [3.0], [PALETTE["agent_2"]])
     labels = ColorDetector(PALETTE).classify(image)
@@ -204,19 +183,20 @@ def test_blob_areas_and_typical_areas() -> None:
     assert 15 <= typical["landmark"] <= 25
 
 
-def test_palettes_beyond_eight_roles_use_wide_role_bits() -> None:
+def test_palettes_of_many_roles_with_a_tolerance() -> None:
     palette = {f"r{i}": (20 * i, 255 - 20 * i, (37 * i) % 200) for i in range(12)}
     centres = np.array([[10.0 + 20 * (i % 4), 12.0 + 25 * (i // 4)] for i in range(12)])
     image = draw_scene(centres, [3.0] * 12, list(palette.values()))
     d = ColorDetector(palette)(image)
     assert sorted(d.labels) == sorted(palette)
     assert nearest_error(d, centres).max() < 0.3
-    with pytest.raises(ValueError, match="at most 63 roles with a tolerance"):
-        ColorDetector({f"r{i}": (4 * i, 0, 0) for i in range(64)}, tolerance=1)
+    many = {f"r{i}": (4 * i, 0, 0) for i in range(64)}  # boxes 4 apart: tolerance 1 is fine
+    image = draw_scene(np.array([[20.0, 20.0]]), [3.0], [(4 * 40 + 1, 0, 0)])
+    assert ColorDetector(many, tolerance=1)(image).labels == ("r40",)
 
 
 @pytest.mark.parametrize("n_roles", [64, 300])
-def test_palettes_beyond_63_roles_are_read_by_exact_colour(n_roles: int) -> None:
+def test_palettes_of_hundreds_of_roles(n_roles: int) -> None:
     rng = np.random.default_rng(n_roles)
     codes = rng.choice(255**3, size=n_roles, replace=False)
     palette = {
