@@ -275,7 +275,7 @@ def obvious_classes(detector: ColorDetector, image: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize("n", [3, 6])
 @pytest.mark.parametrize("task", TASKS)
-def test_the_fast_detector_finds_what_the_obvious_one_finds(task: str, n: int) -> None:
+def test_detections_equal_the_obvious_per_role_ones(task: str, n: int) -> None:
     # Bit-identical positions and roles (the order is the detector's own) on random episodes.
     env = make_task(task, N=n)
     palette, agents = env.unwrapped.palette, env.possible_agents
