@@ -113,3 +113,22 @@ def test_random_levels_print_every_column_beside_the_paper() -> None:
     ]
     assert rows[4][2] == "-349.5 / -352.9 / -345.4 / -217.6"
     assert all(float(r[1].split(" ± ")[0]) < 0 for r in rows if "Prey" not in r[0])
+
+
+def test_training_ab_benchmark_prints_every_run() -> None:
+    out = run_script(
+        "benchmarks/training_ab.py",
+        str(ROOT),
+        str(ROOT),
+        "--rounds",
+        "1",
+        "--agent-steps",
+        "600",
+        "--pair",
+        "state+mlp",
+    )
+    rows = table_rows(out)
+    assert [r[0] for r in rows] == ["1", "median"]
+    rate, cpu = rows[0][1].split(" / ")
+    assert float(rate.replace(",", "")) > 0 and float(cpu) > 0
+    assert rows[1][2].endswith("x)")  # the second checkout against the first
