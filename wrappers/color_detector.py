@@ -39,9 +39,9 @@ class ColorDetector:
         tolerance: per-channel colour tolerance, ``0`` (exact, for renderers without
             anti-aliasing) to 127.
         min_area: blobs with fewer pixels are ignored.
-        background: the background colour, checked to be more than ``2 * tolerance`` from every
-            role's colour, so that no background pixel can be read as a role; ``None``: no
-            check.
+        background: the background colour (more than ``2 * tolerance`` from every role's
+            colour, checked), whose pixels are skipped before classification; ``None``
+            classifies every pixel.
         single: roles with at most one object each.
         connectivity: 4 or 8, the pixel neighbourhood that joins a blob.
         split_area: ``{role: pixels of one object as drawn}`` for roles whose objects can overlap
@@ -126,10 +126,17 @@ class ColorDetector:
         if background is not None:
             self.background = check_color(who, "background", background)
             check_separated(who, {**colours, "background": self.background}, self.tolerance)
-        # Each role's colour box: the pixels within ``tolerance`` of its colour in every channel.
-        rgb = np.array(list(colours.values()), dtype=np.int64).reshape(-1, 3)
-        self._low = np.clip(rgb - self.tolerance, 0, 255).astype(np.uint8)
-        self._high = np.clip(rgb + self.tolerance, 0, 255).astype(np.uint8)
+            bg = np.array(self.background, dtype=np.int64)
+            self._background_low = np.clip(bg - self.tolerance, 0, 255).astype(np.uint8)
+            self._background_high = np.clip(bg + self.tolerance, 0, 255).astype(np.uint8)
+        # The class id of every RGB colour: each role's box of colours within ``tolerance`` in
+        # every channel (disjoint, checked above). np.zeros maps its 16 MiB lazily: only the
+        # pages that role colours or looked-up pixels touch become resident.
+        self._class_of_colour = np.zeros((256, 256, 256), dtype=self.class_dtype)
+        for c, (r, g, b) in enumerate(colours.values(), start=1):
+            lo = [max(0, v - self.tolerance) for v in (r, g, b)]
+            hi = [min(255, v + self.tolerance) + 1 for v in (r, g, b)]
+            self._class_of_colour[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]] = c
         self._empty = Detections.empty(self.roles)
         self._none = np.zeros(0, dtype=np.int32)
         self._none_cls = np.zeros(0, dtype=self.class_dtype)
@@ -146,28 +153,35 @@ class ColorDetector:
 
         ``uint8``, or ``uint16`` for palettes of 256 roles or more (``class_dtype``).
         """
-        _check_image(type(self).__name__, image)
-        image = np.ascontiguousarray(image)  # as OpenCV takes it
-        labels = np.zeros(image.shape[:2], dtype=self.class_dtype)
-        for c, (low, high) in enumerate(zip(self._low, self._high, strict=True), start=1):
-            labels[cv2.inRange(image, low, high).view(bool)] = c
-        return labels
+        idx, _, _, cls = self._role_pixels(image)
+        return self._label_image(idx, cls, image.shape[:2])
 
     def _role_pixels(
         self, image: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Flat indices, columns, rows and class ids (1 + role index) of the role pixels, in
         raster order."""
-        labels = self.classify(image)
-        points = cv2.findNonZero(
-            labels if labels.dtype == np.uint8 else (labels > 0).view(np.uint8)
-        )
-        if points is None:
-            return self._none, self._none, self._none, self._none_cls
-        points = points.reshape(-1, 2)  # (N, 1, 2) in some OpenCV versions
-        x, y = points[:, 0], points[:, 1]
-        idx = y * image.shape[1] + x
-        return idx, x, y, labels.reshape(-1).take(idx)
+        _check_image(type(self).__name__, image)
+        image = np.ascontiguousarray(image)  # as OpenCV takes it
+        height, width = image.shape[:2]
+        if self.background is None:
+            idx = np.arange(height * width)
+            y, x = np.divmod(idx, width)
+        else:
+            # Skips the background, most of a frame: 11 % of Tracklets+GCN training time.
+            background = cv2.inRange(image, self._background_low, self._background_high)
+            points = cv2.findNonZero(cv2.bitwise_not(background))
+            if points is None:
+                return self._none, self._none, self._none, self._none_cls
+            points = points.reshape(-1, 2)  # (N, 1, 2) in some OpenCV versions
+            x, y = points[:, 0], points[:, 1]
+            idx = y * width + x
+        rgb = image.reshape(-1, 3).take(idx, axis=0).T
+        cls = self._class_of_colour[tuple(rgb)]
+        if np.count_nonzero(cls) < cls.size:  # some pixels have no role's colour
+            keep = np.flatnonzero(cls)
+            idx, x, y, cls = idx[keep], x[keep], y[keep], cls[keep]
+        return idx, x, y, cls
 
     def _label_image(self, idx: np.ndarray, cls: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
         """``(H, W)`` class ids: ``cls`` at flat indices ``idx``, 0 elsewhere."""
