@@ -1,7 +1,7 @@
 """The SB3 and RLlib engines on the same runs: learning curves and throughput, side by side.
 
     .venv-rllib/bin/python benchmarks/engine_comparison.py --out docs/rllib/comparison \\
-        [--timesteps 200000] [--seed 0] [--plot-only]
+        [--timesteps 200000] [--seed 0] [--threads 0] [--plot-only]
 
 Trains State+MLP and Tracklets+GCN on navigation N = 3 with each engine (``baselines.train.run``
 in this process, one run at a time, the default ``PPOConfig``, 20 evaluations of 20 episodes),
@@ -27,7 +27,7 @@ ENGINES = ("sb3", "rllib")
 RECORDS = ("results.json", "evaluations.csv")
 
 
-def train_missing(out: Path, timesteps: int, seed: int, work: Path) -> None:
+def train_missing(out: Path, timesteps: int, seed: int, threads: int, work: Path) -> None:
     """Train every run of the comparison without a finished record in ``out``."""
     from baselines.config import TrainArgs
     from baselines.results import read_json
@@ -51,6 +51,7 @@ def train_missing(out: Path, timesteps: int, seed: int, work: Path) -> None:
                 progress=False,
                 out=str(work / name),
                 engine=engine,
+                threads=threads,
             )
             results = run(args)
             record.mkdir(parents=True, exist_ok=True)
@@ -116,6 +117,9 @@ def main() -> int:
     p.add_argument("--out", default="docs/rllib/comparison")
     p.add_argument("--timesteps", type=int, default=200_000)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--threads", type=int, default=0, help="torch update threads of every run (0: all cores)"
+    )
     p.add_argument("--plot-only", action="store_true", help="train nothing, redraw the figure")
     ns = p.parse_args()
     out = Path(ns.out)
@@ -123,7 +127,7 @@ def main() -> int:
         home = tempfile.mkdtemp(prefix="ray")
         os.environ["HOME"] = os.environ["RAY_TMPDIR"] = home
         with tempfile.TemporaryDirectory() as work:
-            train_missing(out, ns.timesteps, ns.seed, Path(work))
+            train_missing(out, ns.timesteps, ns.seed, ns.threads, Path(work))
     plot(out)
     return 0
 
