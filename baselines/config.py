@@ -76,7 +76,7 @@ class PPOConfig:
     chosen: docs/results/cpu_tier/README.md.
 
     Rollout shape: 32 arenas x 25 steps (one episode of each arena per rollout), for every
-    representation alike. Until 2026-12-16 it was 8 arenas x 100 steps: the same 2,400
+    representation alike. Before issue 14 it was 8 arenas x 100 steps: the same 2,400
     agent-steps per rollout at N = 3 and the same minibatches, in a quarter of the env and
     policy calls. The cpu tier in docs/results was made with 8 x 100.
     """
