@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Collection, Iterable, Mapping, Sequence
+from typing import Any
 
 import cv2
 import numpy as np
@@ -129,17 +130,31 @@ class ColorDetector:
             bg = np.array(self.background, dtype=np.int64)
             self._background_low = np.clip(bg - self.tolerance, 0, 255).astype(np.uint8)
             self._background_high = np.clip(bg + self.tolerance, 0, 255).astype(np.uint8)
-        # The class id of every RGB colour: each role's box of colours within ``tolerance`` in
-        # every channel (disjoint, checked above). np.zeros maps its 16 MiB lazily: only the
-        # pages that role colours or looked-up pixels touch become resident.
-        self._class_of_colour = np.zeros((256, 256, 256), dtype=self.class_dtype)
-        for c, (r, g, b) in enumerate(colours.values(), start=1):
-            lo = [max(0, v - self.tolerance) for v in (r, g, b)]
-            hi = [min(255, v + self.tolerance) + 1 for v in (r, g, b)]
-            self._class_of_colour[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]] = c
+        self._class_of_colour = self._colour_table()
         self._empty = Detections.empty(self.roles)
         self._none = np.zeros(0, dtype=np.int32)
         self._none_cls = np.zeros(0, dtype=self.class_dtype)
+
+    def _colour_table(self) -> np.ndarray:
+        """``(256, 256, 256)`` class id of every RGB colour: each role's box of colours within
+        ``tolerance`` in every channel (disjoint, checked), 0 elsewhere. ``np.zeros`` maps its
+        16 MiB lazily: only the pages that role colours or looked-up pixels touch are resident."""
+        table = np.zeros((256, 256, 256), dtype=self.class_dtype)
+        for c, colour in enumerate(self.palette.values(), start=1):
+            lo = [max(0, v - self.tolerance) for v in colour]
+            hi = [min(255, v + self.tolerance) + 1 for v in colour]
+            table[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]] = c
+        return table
+
+    def __getstate__(self) -> dict[str, Any]:
+        # The colour table is rebuilt, not pickled: a copy would make all 16 MiB resident.
+        state = self.__dict__.copy()
+        del state["_class_of_colour"]
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._class_of_colour = self._colour_table()
 
     def __repr__(self) -> str:
         return (

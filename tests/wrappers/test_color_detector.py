@@ -299,3 +299,21 @@ def test_detections_equal_the_obvious_per_role_ones(task: str, n: int) -> None:
             )
             assert np.array_equal(detector.classify(image), obvious_classes(detector, image))
         obs, *_ = env.step({a: int(rng.integers(5)) for a in env.agents})
+
+
+def test_a_pickled_detector_is_small_and_detects_the_same() -> None:
+    import copy
+    import pickle
+
+    rng = np.random.default_rng(3)
+    centres = rng.uniform(10, 74, (6, 2))
+    names = list(PALETTE)
+    image = draw_scene(centres, np.full(6, 4.0), [PALETTE[names[i % len(names)]] for i in range(6)])
+    detector = ColorDetector(PALETTE, tolerance=3, single=("agent_0",))
+    blob = pickle.dumps(detector)
+    assert len(blob) < 100_000  # the 16 MiB colour table is rebuilt, not shipped
+    for other in (pickle.loads(blob), copy.deepcopy(detector)):
+        got, want = other(image), detector(image)
+        assert len(want) >= 4
+        assert np.array_equal(got.xy, want.xy) and np.array_equal(got.roles, want.roles)
+        assert np.array_equal(other.classify(image), detector.classify(image))
