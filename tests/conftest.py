@@ -8,6 +8,9 @@
   venv cannot hold Ray (it pins an older gymnasium), so there the folder is not collected at
   all, rather than skipped: ``.venv-rllib/bin/python -m pytest tests/rllib`` runs it, and a
   ``.venv-rllib`` without Ray collects nothing, which pytest fails (exit 5).
+- ``tests/football`` (the GFootball adapter, ``football/``) likewise runs only in a venv with
+  gfootball (``.venv-football``, ``bash scripts/setup_football.sh``; ``.ci/run`` runs it there):
+  ``.venv-football/bin/python -m pytest tests/football``.
 """
 
 from __future__ import annotations
@@ -21,7 +24,10 @@ os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 
 collect_ignore = [] if importlib.util.find_spec("ray") else ["rllib"]
-"""Paths pytest leaves out: ``rllib`` in a venv without Ray (see the module docstring)."""
+if not importlib.util.find_spec("gfootball"):
+    collect_ignore.append("football")
+"""Paths pytest leaves out: ``rllib`` in a venv without Ray, ``football`` in a venv without
+gfootball (see the module docstring)."""
 
 ALLOWED_SKIP_REASONS = ("needs a GPU",)
 """A skip is allowed only when its reason contains one of these."""

@@ -1,0 +1,117 @@
+"""The GFootball adapter is a PettingZoo ParallelEnv with vmpe's task interface."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+from football_testing import make
+from gfootball.env import config as gf_config
+from gfootball.env import football_action_set
+from pettingzoo.test import parallel_api_test
+
+import football
+
+
+@pytest.mark.parametrize(
+    ("scenario", "n"), [(s, n) for s, ns in football.SCENARIOS.items() for n in ns]
+)
+def test_parallel_api(scenario: str, n: int) -> None:
+    env = make(scenario, n, max_cycles=60)
+    parallel_api_test(env, num_cycles=60)
+    assert env.possible_agents == [f"player_{i}" for i in range(n)]
+    env.close()
+
+
+def test_spaces_are_built_once_and_shared() -> None:
+    env = make()
+    a, b = env.possible_agents[:2]
+    assert env.observation_space(a) is env.observation_space(a)
+    assert env.observation_space(a) is env.observation_space(b)
+    assert env.observation_space(a).shape == (72 * 3, 96 * 3, 3)
+    assert env.action_space(a).n == len(football.ACTION_NAMES) == 19
+
+
+def test_action_names_are_the_engines() -> None:
+    actions = football_action_set.get_action_set(gf_config.Config({}))
+    assert tuple(a._name for a in actions) == football.ACTION_NAMES
+
+
+@pytest.mark.parametrize(
+    ("scenario", "n"),
+    [
+        ("academy_3_vs_1_with_keeper", 5),
+        ("academy_pass_and_shoot_with_keeper", 3),
+        ("11_vs_11_stochastic", 4),
+    ],
+)
+def test_a_bad_team_size_names_the_allowed_ones(scenario: str, n: int) -> None:
+    allowed = football.SCENARIOS[scenario]
+    with pytest.raises(
+        ValueError, match=rf"N={n} is not allowed.*allowed: N in {re.escape(str(allowed))}"
+    ):
+        make(scenario, n)
+
+
+def test_bad_arguments_are_refused_with_what_is_allowed() -> None:
+    with pytest.raises(ValueError, match="unknown scenario 'academy_nothing'; allowed"):
+        make("academy_nothing")
+    with pytest.raises(ValueError, match="image must be one of"):
+        make(image="pixels")
+    with pytest.raises(ValueError, match="scale must be an int >= 1"):
+        make(scale=0)
+    with pytest.raises(ValueError, match="rewards must be one of"):
+        make(rewards="shaped")
+
+
+def test_one_shared_image_palette_and_background() -> None:
+    env = make()
+    obs, infos = env.reset(seed=0)
+    images = list(obs.values())
+    assert all(np.array_equal(images[0], im) for im in images)
+    assert (
+        images[0].dtype == np.uint8 and images[0].shape == env.observation_space("player_0").shape
+    )
+    palette = env.unwrapped.palette
+    assert set(palette) == {"left", "right", "ball", *env.possible_agents}
+    colours = [*palette.values(), env.unwrapped.background]
+    assert len(set(colours)) == len(colours)
+    assert np.array_equal(env.state(), images[0])
+    for agent in env.possible_agents:
+        assert infos[agent]["active"] >= 0
+        assert infos[agent]["objects"]["role"][infos[agent]["active"]] == agent
+
+
+def test_episodes_end_with_the_engine_and_truncate_at_max_cycles() -> None:
+    env = make(max_cycles=5)
+    env.reset(seed=1)
+    steps = 0
+    while env.agents:
+        _, _, terms, truncs, _ = env.step(dict.fromkeys(env.agents, 0))  # idle
+        steps += 1
+    assert steps == 5 and all(truncs.values()) and not any(terms.values())
+    with pytest.raises(RuntimeError, match="call reset"):
+        env.step({})
+    env = make()
+    env.reset(seed=1)
+    steps = 0
+    while env.agents:
+        _, _, terms, truncs, _ = env.step(dict.fromkeys(env.agents, 12))  # shot
+        steps += 1
+    assert all(terms.values()) and not any(truncs.values())
+    assert steps < 400  # the scenario's game_duration
+
+
+def test_checkpoint_rewards_add_to_the_scoring_reward() -> None:
+    totals = {}
+    for rewards in football.gfootball_v0.REWARDS:
+        env = make(rewards=rewards)
+        env.reset(seed=3)
+        total = 0.0
+        while env.agents:
+            # run right with the ball (the 3 vs 1 starts with the ball at a left player)
+            _, r, _, _, _ = env.step(dict.fromkeys(env.agents, 5))
+            total += r["player_0"]
+        totals[rewards] = total
+    assert totals["scoring,checkpoints"] > totals["scoring"]
