@@ -219,8 +219,9 @@ def team_role_distance(
     roles: Sequence[str], agents: Sequence[str], change_cost: float = 1.0
 ) -> np.ndarray:
     """A ``wrappers.Tracker`` role distance for the adapter's palette roles: ``change_cost``
-    (default 1, the paper's zero-one role loss in squared pixels) between ``"left"`` and the
-    agents' roles, infinite between any other two roles.
+    (default 1, the paper's zero-one role loss in squared pixels) between ``"left"`` and each
+    agent's role, infinite between any other two roles (two agents' roles included: when one
+    controlled player hides another in a cell, the hidden one's track is missed, not taken).
 
     A controlled player's colour moves to another player when the engine switches the agent's
     player. The default ``Tracker()`` never changes a track's role, so the agent's track jumps
@@ -229,14 +230,12 @@ def team_role_distance(
     instead: identities follow the players, and the agent's own track (by role) is still the
     player it controls now. Use ``wrappers.Tracker(team_role_distance(detector.roles, agents))``.
     """
-    team = {"left", *agents}
     matrix = np.full((len(roles), len(roles)), np.inf)
-    for i, a in enumerate(roles):
-        for j, b in enumerate(roles):
-            if i == j:
-                matrix[i, j] = 0.0
-            elif a in team and b in team:
-                matrix[i, j] = float(change_cost)
+    np.fill_diagonal(matrix, 0.0)
+    own = [i for i, role in enumerate(roles) if role in agents]
+    if "left" in roles:
+        left = list(roles).index("left")
+        matrix[left, own] = matrix[own, left] = float(change_cost)
     return matrix
 
 
