@@ -291,6 +291,17 @@ class FootballParallelEnv(ParallelEnv):
         from gfootball.env import config as gf_config
         from gfootball.env import football_env
 
+        self._arguments: dict[str, Any] = {
+            "scenario": scenario,
+            "N": int(N),
+            "image": image,
+            "scale": int(scale),
+            "rewards": rewards,
+            "max_cycles": max_cycles,
+            "render_resolution": tuple(render_resolution),
+            "render_mode": render_mode,
+        }
+
         self.scenario = scenario
         self.N = int(N)
         self.image = image
@@ -364,6 +375,11 @@ class FootballParallelEnv(ParallelEnv):
                 f"{self.possible_agents}"
             )
         return agent
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickling gives a new env made with the same arguments, not yet reset (the engine's
+        state cannot be pickled); SuperSuit's vector envs copy an env this way."""
+        return (_rebuild, (self._arguments,))
 
     # ----------------------------------------------------------------------------- API
     def reset(
@@ -484,6 +500,10 @@ class FootballParallelEnv(ParallelEnv):
                 **shared,
             }
         return obs, infos
+
+
+def _rebuild(arguments: dict[str, Any]) -> FootballParallelEnv:
+    return FootballParallelEnv(**arguments)
 
 
 def parallel_env(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pickle
 import re
 
 import numpy as np
@@ -115,3 +116,13 @@ def test_checkpoint_rewards_add_to_the_scoring_reward() -> None:
             total += r["player_0"]
         totals[rewards] = total
     assert totals["scoring,checkpoints"] > totals["scoring"]
+
+
+def test_a_pickled_env_is_a_new_env_with_the_same_arguments() -> None:
+    env = make("academy_pass_and_shoot_with_keeper", scale=2, max_cycles=7)
+    first, _ = env.reset(seed=4)
+    copy = pickle.loads(pickle.dumps(env))
+    assert (copy.scenario, copy.N, copy.scale, copy.max_cycles) == (env.scenario, 2, 2, 7)
+    assert copy.agents == []
+    again, _ = copy.reset(seed=4)
+    assert np.array_equal(first["player_0"], again["player_0"])

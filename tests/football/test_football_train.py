@@ -1,0 +1,34 @@
+"""Tiny-budget PPO on GFootball through the baselines' generic PettingZoo path (as for mpe2):
+Tracklets+GCN on the SMM image, and None+CNN on the same image with each agent's identity plane.
+
+This checks the code, not the learning. ``baselines.train --task`` does not take GFootball yet:
+its task table is vmpe's (see docs/football.md).
+"""
+
+from __future__ import annotations
+
+import pytest
+from football_testing import make
+
+from baselines.config import PPOConfig
+from baselines.envs import PixelObservation, make_pettingzoo_vec_env
+from baselines.policies import make_model
+from wrappers import SemanticTrackletWrapper
+
+
+def tracklets() -> SemanticTrackletWrapper:
+    return SemanticTrackletWrapper(make(max_cycles=20), k=5)
+
+
+def pixels() -> PixelObservation:
+    return PixelObservation(make(max_cycles=20), image_source="observation", image_size=84)
+
+
+@pytest.mark.parametrize(("arch", "make_env"), [("gcn", tracklets), ("cnn", pixels)])
+def test_ppo_trains_a_few_steps(arch: str, make_env) -> None:
+    venv = make_pettingzoo_vec_env(make_env, num_envs=1, seed=0)
+    assert venv.num_envs == 3
+    model = make_model(arch, venv, PPOConfig(n_steps=16, minibatches=2, n_epochs=1), seed=0)
+    model.learn(total_timesteps=96)
+    assert model.num_timesteps >= 96
+    venv.close()
