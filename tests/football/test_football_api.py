@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pickle
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -126,3 +127,15 @@ def test_a_pickled_env_is_a_new_env_with_the_same_arguments() -> None:
     assert copy.agents == []
     again, _ = copy.reset(seed=4)
     assert np.array_equal(first["player_0"], again["player_0"])
+
+
+def test_the_docs_python_examples_run() -> None:
+    root = Path(__file__).resolve().parents[2]
+    blocks = re.findall(r"```python\n(.*?)```", (root / "docs" / "football.md").read_text(), re.S)
+    card = football.gfootball_v0.__doc__ or ""
+    blocks += re.findall(r"```python\n(.*?)```", card, re.S)
+    assert len(blocks) >= 2
+    for index, code in enumerate(blocks):
+        namespace: dict = {}
+        exec(compile(code, f"football example {index}", "exec"), namespace)
+        namespace["env"].reset(seed=0)
