@@ -336,6 +336,7 @@ class FootballParallelEnv(ParallelEnv):
         obs_space = spaces.Box(0, 255, shape, np.uint8)
         act_space = spaces.Discrete(len(ACTION_NAMES))
         self.observation_spaces = dict.fromkeys(self.possible_agents, obs_space)
+        self.state_space = obs_space
         self.action_spaces = dict.fromkeys(self.possible_agents, act_space)
         self._rng: np.random.Generator | None = None
         self._checkpoints = CheckpointReward(self.N) if "checkpoints" in rewards else None
@@ -442,10 +443,6 @@ class FootballParallelEnv(ParallelEnv):
         self._env.close()
 
     # ------------------------------------------------------------------------- frames
-    def objects(self) -> dict[str, Any]:
-        """Ground truth of the latest frame (see the card), and the image it was drawn into."""
-        return self._objects
-
     def _observe(
         self, raw: list[dict[str, Any]]
     ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
