@@ -59,9 +59,10 @@ exact on the SMM image), `visible` (its cell shows its colour). Also `active`, `
 | `render_resolution` | `(640, 360)` | `(width, height)` of the rendered frame |
 | `render_mode` | `None` | `"rgb_array"`: `render()` returns the observation image |
 
-`image="render"`: the engine's rendered frame, slow (about 4 steps/s at 640 x 360 on 2 cores),
-and it needs a display (`xvfb-run`). The palette and `objects` still describe the SMM grid,
-not that frame: the engine exposes no camera, and its colours are not exact.
+`image="render"`: the engine's rendered frame, slow (issue 17 measured about 4 steps/s at
+640 x 360 with Mesa's software GL on 2 cores), and it needs a display (`xvfb-run`). The palette
+and `objects` still describe the SMM grid, not that frame: the engine exposes no camera, and its
+colours are not exact.
 
 Seeding: `reset(seed=...)` seeds one `np.random.Generator`, which draws the engine's
 `game_engine_random_seed` at every reset (the same seed gives the same images).

@@ -5,12 +5,14 @@ from __future__ import annotations
 import pickle
 import re
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 from football_testing import make
 from gfootball.env import config as gf_config
 from gfootball.env import football_action_set
+from gfootball.env import wrappers as gf_wrappers
 from pettingzoo.test import parallel_api_test
 
 import football
@@ -139,3 +141,39 @@ def test_the_docs_python_examples_run() -> None:
         namespace: dict = {}
         exec(compile(code, f"football example {index}", "exec"), namespace)
         namespace["env"].reset(seed=0)
+
+
+def test_the_checkpoint_reward_is_gfootballs() -> None:
+    """Against gfootball's own ``CheckpointRewardWrapper.reward``, called on a stand-in of the
+    wrapper (its gym wrappers cannot reset under gym 0.26): two envs with one seed and one
+    action sequence, one scoring, one with checkpoints."""
+    scoring, shaped = make(rewards="scoring"), make(rewards="scoring,checkpoints")
+    stand_in = SimpleNamespace(
+        _collected_checkpoints={},
+        _num_checkpoints=10,
+        _checkpoint_reward=0.1,
+        env=SimpleNamespace(
+            unwrapped=SimpleNamespace(observation=lambda: scoring.raw_observations)
+        ),
+    )
+    rng = np.random.default_rng(0)
+    compared = nonzero = 0
+    for episode in range(6):
+        scoring.reset(seed=episode)
+        shaped.reset(seed=episode)
+        stand_in._collected_checkpoints = {}
+        while scoring.agents:
+            # mostly run right or shoot, so that checkpoints and goals happen
+            actions = {
+                a: int(rng.choice([5, 5, 5, 12, int(rng.integers(19))])) for a in scoring.agents
+            }
+            _, plain, *_ = scoring.step(actions)
+            _, dense, *_ = shaped.step(actions)
+            base = np.array([plain[a] for a in scoring.possible_agents])
+            expected = gf_wrappers.CheckpointRewardWrapper.reward(stand_in, base.copy())
+            got = np.array([dense[a] for a in shaped.possible_agents])
+            assert np.allclose(got, expected), (episode, got, expected)
+            compared += 1
+            nonzero += bool(np.any(got != base))
+        assert not shaped.agents
+    assert nonzero > 0, compared
