@@ -6,6 +6,14 @@ this file copied there. It trains the same runs, with the same arguments and dir
 ``python -m baselines.reproduce --tier paper --out docs/results/paper --tasks TASK --baselines
 NAME``, without that cell's Table II runs. The first order was push N = 3 (Tracklets+GCN, then
 State+MLP) at 1M agent-steps: those runs are docs/results/push_1m.
+
+Later orders, each in a clean worktree of the commit its records name (``-dirty``: the
+untracked driver and the new records), with only ``ORDER`` changed:
+
+- ``00b62de``: prey and predator N = 6, then navigation N = 6 (Tracklets+GCN, State+MLP,
+  Tracklets+MLP each); then, as ``run_driver_push.py``, push N = 3 and N = 6 at 3M (State+MLP,
+  then Tracklets+GCN).
+- ``99a15f3``: navigation N = 3, None+CNN then Segmentation+CNN.
 """
 
 import dataclasses
