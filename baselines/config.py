@@ -10,6 +10,7 @@ import argparse
 import dataclasses
 import os
 import re
+import sys
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -18,14 +19,82 @@ from vmpe.registration import SHORT_NAMES
 from wrappers.graph import UNSEEN_MODES
 from wrappers.stream import check_drop_rate
 
-TASKS: dict[str, str] = dict(SHORT_NAMES)
-"""CLI task names and the vmpe task modules they stand for (from vmpe's table of tasks)."""
+FOOTBALL_TASKS: dict[str, tuple[str, int]] = {
+    # CLI name: (gfootball scenario, steps per episode at most: the scenario's game_duration)
+    "football_3v1": ("academy_3_vs_1_with_keeper", 400),
+    "football_pass_shoot": ("academy_pass_and_shoot_with_keeper", 400),
+    "football_run_pass_shoot": ("academy_run_pass_and_shoot_with_keeper", 400),
+    "football_lazy": ("academy_single_goal_versus_lazy", 400),
+    "football_11v11": ("11_vs_11_stochastic", 3000),
+}
+"""The GFootball tasks (``football.gfootball_v0``, issue 17): the paper's scenarios. The team
+sizes each allows are the adapter's (``football.SCENARIOS``). Nothing here imports gfootball."""
+
+TASKS: dict[str, str] = {
+    **SHORT_NAMES,
+    **{task: scenario for task, (scenario, _) in FOOTBALL_TASKS.items()},
+}
+"""The one table of CLI task names: each vmpe task's module (from vmpe's table of tasks), then
+each GFootball task's scenario (:data:`FOOTBALL_TASKS`)."""
+
+VMPE_TASKS: tuple[str, ...] = tuple(SHORT_NAMES)
+"""The CLI names of the vmpe tasks, in :data:`TASKS`'s order."""
 
 EPISODE_STEPS: dict[str, int] = {
-    task: getattr(vmpe, module).raw_env.scenario_cls.episode_steps for task, module in TASKS.items()
+    **{
+        task: getattr(vmpe, module).raw_env.scenario_cls.episode_steps
+        for task, module in SHORT_NAMES.items()
+    },
+    **{task: steps for task, (_, steps) in FOOTBALL_TASKS.items()},
 }
-"""Steps per episode of each task (its ``max_cycles`` default): 25, and 50 for push, as in the
-paper's VMPE ("episode length is either 25 or 50 steps")."""
+"""Steps per episode of each task. vmpe (its ``max_cycles`` default): 25, and 50 for push, as in
+the paper's VMPE ("episode length is either 25 or 50 steps"). GFootball: the longest an episode
+lasts (the scenario's ``game_duration``); its episodes end earlier on a goal or a lost ball, so
+for football the protocol's training-episode count (agent-steps / (N x this)) is nominal."""
+
+
+def is_football(task: str) -> bool:
+    """Whether ``task`` is a GFootball task (:data:`FOOTBALL_TASKS`)."""
+    return task in FOOTBALL_TASKS
+
+
+FOOTBALL_REPRS: tuple[str, ...] = ("pixels", "tracklets")
+"""The representations a GFootball task trains with: the SMM image (with each agent's identity
+plane) into the CNN, or its tracklet graphs."""
+
+
+def paper_factor(task: str, agents: int) -> int:
+    """What ``baselines.evaluation.paper_reward`` multiplies the team return by for ``task``:
+    ``agents`` on vmpe (PIC sums the shared reward over the agents), 1 on GFootball (the paper's
+    metric there is the score difference, which the team return of the scoring reward is)."""
+    return 1 if is_football(task) else agents
+
+
+FOOTBALL_SETUP = "bash scripts/setup_football.sh"
+"""The command that makes the football venv (``.venv-football``, with gfootball)."""
+
+
+def check_football(task: str, agents: int) -> None:
+    """Raise ``ValueError`` when gfootball is not installed (naming :data:`FOOTBALL_SETUP`) or
+    ``agents`` is not a team size the task's scenario allows. Imports ``football`` (not
+    gfootball) only here."""
+    import importlib.util
+
+    if importlib.util.find_spec("gfootball") is None:
+        raise ValueError(
+            f"--task {task} needs gfootball, which this Python ({sys.executable}) does not have; "
+            f"make the football venv with `{FOOTBALL_SETUP}` and run with "
+            f".venv-football/bin/python (docs/football.md)"
+        )
+    from football import SCENARIOS
+
+    allowed = SCENARIOS[TASKS[task]]
+    if agents not in allowed:
+        raise ValueError(
+            f"--task {task} ({TASKS[task]}) allows --agents in {allowed} (the paper's team sizes), "
+            f"got {agents}"
+        )
+
 
 BASELINES: dict[tuple[str, str], str] = {
     ("pixels", "cnn"): "None+CNN",
@@ -250,6 +319,15 @@ def check_args(args: TrainArgs) -> None:
             f"--task prey_predator needs --agents a multiple of 3 (N predators, N/3 prey), "
             f"got {args.agents}"
         )
+    if is_football(args.task):
+        if args.repr not in FOOTBALL_REPRS:
+            raise ValueError(
+                f"--task {args.task} trains with --repr in {FOOTBALL_REPRS} (the SMM image or its "
+                f"tracklets), got --repr {args.repr}"
+            )
+        if args.engine != "sb3":
+            raise ValueError(f"--task {args.task} trains with --engine sb3 only")
+        check_football(args.task, args.agents)
     if args.timesteps < 1:
         raise ValueError(f"--timesteps must be >= 1, got {args.timesteps}")
     if args.evaluations < 1 or args.eval_episodes < 1:

@@ -23,7 +23,15 @@ from supersuit import concat_vec_envs_v1, pettingzoo_env_to_vec_env_v1
 from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
 
 import vmpe
-from baselines.config import REPRS, TASKS, check_tracklet_options
+from baselines.config import (
+    FOOTBALL_REPRS,
+    REPRS,
+    TASKS,
+    VMPE_TASKS,
+    check_football,
+    check_tracklet_options,
+    is_football,
+)
 from baselines.representations import PixelsVecEnv, SegmentationVecEnv, StateVecEnv, TrackletVecEnv
 from wrappers import ColorDetector, Tracker
 from wrappers.base import ObservationWrapperBase
@@ -35,11 +43,74 @@ from wrappers.palette import env_palette
 
 def task_module_name(task: str) -> str:
     """The vmpe module of a CLI task name (or of a module name), or a ``ValueError``."""
-    if task in TASKS:
+    if task in VMPE_TASKS:
         return TASKS[task]
-    if task in TASKS.values():
+    if task in (TASKS[t] for t in VMPE_TASKS):
         return task
-    raise ValueError(f"unknown task {task!r}; allowed: {tuple(TASKS)}")
+    if is_football(task):
+        raise ValueError(f"{task!r} is a GFootball task; use make_task_vec_env for it")
+    raise ValueError(f"unknown task {task!r}; allowed: {VMPE_TASKS}")
+
+
+def make_task_vec_env(task: str, num_arenas: int, **kwargs: Any) -> VecEnv:
+    """Any CLI task as a VecEnv: :func:`make_vmpe_vec_env` for vmpe's (unchanged), else
+    :func:`make_football_vec_env`; ``kwargs`` are theirs (``TrainArgs.env_kwargs()`` less the
+    task, and ``seed``)."""
+    if is_football(task):
+        return make_football_vec_env(task, num_arenas, **kwargs)
+    return make_vmpe_vec_env(task, num_arenas, **kwargs)
+
+
+def make_football_vec_env(
+    task: str,
+    num_arenas: int,
+    *,
+    representation: str,
+    N: int = 3,
+    seed: int | None = None,
+    k: int = 6,
+    history: int = 4,
+    drop_rate: float = 0.0,
+    unseen: str = "keep",
+    image_size: int = 84,
+) -> VecEnv:
+    """``num_arenas`` copies of a GFootball task (``baselines.config.FOOTBALL_TASKS``) as a VecEnv
+    of ``num_arenas * N`` slots, through :func:`make_pettingzoo_vec_env`.
+
+    ``pixels``: the SMM image (``football.parallel_env``'s default, 288 x 216) resized to
+    ``image_size`` with each agent's identity plane (:class:`PixelObservation`). ``tracklets``:
+    ``wrappers.SemanticTrackletWrapper`` on the SMM image, its tracker given the adapter's
+    ``football.team_role_distance`` (identities follow the players; docs/football.md). Imports
+    ``football`` here only; a clear ``ValueError`` when gfootball is missing.
+    """
+    if not is_football(task):
+        raise ValueError(f"{task!r} is not a GFootball task; allowed: {tuple(TASKS)}")
+    if representation not in FOOTBALL_REPRS:
+        raise ValueError(
+            f"{task}: representation must be one of {FOOTBALL_REPRS}, got {representation!r}"
+        )
+    check_tracklet_options(representation, drop_rate, unseen)
+    check_football(task, N)
+    import football
+    from wrappers import SemanticTrackletWrapper
+
+    scenario = TASKS[task]
+
+    def pixels() -> PixelObservation:
+        env = football.parallel_env(scenario, N)
+        return PixelObservation(env, image_source="observation", image_size=image_size)
+
+    def tracklets() -> SemanticTrackletWrapper:
+        env = football.parallel_env(scenario, N)
+        roles = ColorDetector(env.unwrapped.palette).roles
+        tracker = Tracker(football.team_role_distance(roles, env.possible_agents))
+        return SemanticTrackletWrapper(
+            env, k=k, history=history, drop_rate=drop_rate, unseen=unseen, tracker=tracker
+        )
+
+    return make_pettingzoo_vec_env(
+        pixels if representation == "pixels" else tracklets, num_arenas, seed=seed
+    )
 
 
 def make_vmpe_vec_env(

@@ -24,8 +24,8 @@ from typing import Any
 import torch
 
 from baselines.checkpoints import CheckpointError, check_spaces, load_model, resolve_model_path
-from baselines.config import DEVICES, TASKS, TrainArgs, check_args, from_dict
-from baselines.envs import make_vmpe_vec_env
+from baselines.config import DEVICES, TASKS, TrainArgs, check_args, from_dict, paper_factor
+from baselines.envs import make_task_vec_env
 from baselines.evaluation import evaluate_policy, model_act, random_act, summarize, team_returns
 from baselines.gif import record_gif
 from baselines.train import EVAL_SEED
@@ -78,9 +78,10 @@ def evaluate(
     changes = {k: v for k, v in (("task", task), ("agents", agents)) if v is not None}
     args = dataclasses.replace(args, **changes)
     check_args(args)
-    venv = make_vmpe_vec_env(num_arenas=episodes, **args.env_kwargs())
+    venv = make_task_vec_env(num_arenas=episodes, **args.env_kwargs())
     check_spaces(model, venv, path)
-    stats = evaluate_policy(model, venv, args.agents, seed)
+    factor = paper_factor(args.task, args.agents)
+    stats = evaluate_policy(model, venv, args.agents, seed, factor)
     out: dict[str, Any] = {
         "checkpoint": str(path),
         "baseline": args.baseline,
@@ -95,9 +96,9 @@ def evaluate(
     if random_baseline:
         act = random_act(venv.num_envs, int(venv.action_space.n), seed)
         rand = team_returns(act, venv, args.agents, seed)
-        out["random"] = summarize(rand, args.agents)
+        out["random"] = summarize(rand, factor)
     if gif is not None:
-        one = make_vmpe_vec_env(num_arenas=1, **args.env_kwargs())
+        one = make_task_vec_env(num_arenas=1, **args.env_kwargs())
         out["gif"] = str(record_gif(model_act(model), one, gif, seed=seed))
         one.close()
     venv.close()

@@ -33,7 +33,11 @@ ActFn = Callable[[Any], np.ndarray]
 
 
 def paper_reward(team_return: np.ndarray | float, n_agents: int) -> np.ndarray | float:
-    """The paper's episode reward: the shared team reward summed over agents and steps."""
+    """The paper's episode reward: the shared team reward summed over agents and steps.
+
+    On GFootball the paper reports the score difference instead, which is the team return of the
+    scoring reward itself: callers pass ``n_agents=1`` there (``baselines.config.paper_factor``).
+    """
     return team_return * n_agents
 
 
@@ -41,16 +45,19 @@ def team_returns(act: ActFn, venv: VecEnv, n_agents: int, seed: int) -> np.ndarr
     """One episode per arena of ``venv``: the team return of each, shape ``(arenas,)``.
 
     ``venv`` is seeded with ``seed`` (arena ``j`` gets ``seed + j``) and reset, then stepped
-    until its episodes end (all arenas end together); the team reward is read from each arena's
-    first slot.
+    until every arena has ended its first episode (vmpe's arenas all end together; GFootball's
+    end when the engine says, and an arena that has ended is stepped on but no longer counted);
+    the team reward is read from each arena's first slot.
     """
     venv.seed(seed)
     obs = venv.reset()
     total = np.zeros(venv.num_envs // n_agents)
+    running = np.ones(len(total), bool)
     while True:
         obs, rewards, dones, _ = venv.step(act(obs))
-        total += rewards[::n_agents]
-        if dones.all():
+        total[running] += rewards[::n_agents][running]
+        running &= ~np.asarray(dones[::n_agents], bool)
+        if not running.any():
             return total
 
 
@@ -75,16 +82,20 @@ def sampling_seed(seed: int, device: torch.device | str = "cpu") -> Iterator[Non
         yield
 
 
-def evaluate_policy(model: Any, venv: VecEnv, n_agents: int, seed: int) -> dict[str, Any]:
+def evaluate_policy(
+    model: Any, venv: VecEnv, n_agents: int, seed: int, factor: int | None = None
+) -> dict[str, Any]:
     """Both evaluations of ``model`` on the episodes of ``seed``: the stochastic summary (the
     protocol's ``mean``, ``std``, ``team_mean``, ``team_std``) and the deterministic one under
-    ``deterministic_*`` keys, plus the stochastic per-episode team returns (``team``)."""
+    ``deterministic_*`` keys, plus the stochastic per-episode team returns (``team``).
+    ``factor``: :func:`summarize`'s (default ``n_agents``)."""
     with sampling_seed(seed, model.device):
         sampled = team_returns(model_act(model, deterministic=False), venv, n_agents, seed)
     likeliest = team_returns(model_act(model), venv, n_agents, seed)
-    deterministic = summarize(likeliest, n_agents)
+    factor = n_agents if factor is None else factor
+    deterministic = summarize(likeliest, factor)
     return {
-        **summarize(sampled, n_agents),
+        **summarize(sampled, factor),
         **{f"deterministic_{k}": v for k, v in deterministic.items()},
         "team": sampled,
         "deterministic_team": likeliest,
@@ -102,7 +113,8 @@ def random_act(num_slots: int, n_actions: int, seed: int) -> ActFn:
 
 
 def summarize(team: np.ndarray, n_agents: int) -> dict[str, float]:
-    """Mean and std of the paper's reward and of the team return over episodes."""
+    """Mean and std of the paper's reward and of the team return over episodes (``n_agents``:
+    :func:`paper_reward`'s factor, 1 on GFootball)."""
     paper = paper_reward(team, n_agents)
     return {
         "mean": float(np.mean(paper)),

@@ -13,7 +13,7 @@ import math
 import time
 from typing import Any
 
-from baselines.config import TrainArgs
+from baselines.config import TrainArgs, paper_factor
 from baselines.evaluation import evaluate_policy
 from baselines.results import versions
 
@@ -71,7 +71,8 @@ class ProtocolBook:
         run's evaluation episodes now, recorded; the new row."""
         t0 = time.perf_counter()
         seed = EVAL_SEED + 1000 * self.args.seed
-        stats = evaluate_policy(model, self.eval_env, self.args.agents, seed)
+        factor = paper_factor(self.args.task, self.args.agents)
+        stats = evaluate_policy(model, self.eval_env, self.args.agents, seed, factor)
         self.eval_time += time.perf_counter() - t0
         row = {
             "evaluation": len(self.evaluations) + 1,

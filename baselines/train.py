@@ -47,9 +47,10 @@ from baselines.config import (
     available_cores,
     check_args,
     from_dict,
+    is_football,
     to_dict,
 )
-from baselines.envs import make_vmpe_vec_env
+from baselines.envs import make_task_vec_env
 from baselines.evaluation import final_metric
 from baselines.policies import make_model
 from baselines.protocol import EVAL_SEED as EVAL_SEED  # where the CLIs import it from
@@ -61,6 +62,13 @@ REWARD_CONVENTION = (
     "mean over evaluation episodes of the episode reward as the paper reports it: the shared "
     "team reward summed over the episode's steps and over the N agents (N x the team return, as "
     "PIC's maddpg/eval.py sums reward_n); team_* fields count the team reward once"
+)
+
+FOOTBALL_REWARD_CONVENTION = (
+    "GFootball: mean over evaluation episodes of the score difference (the engine's scoring "
+    "reward, +1 for a goal of the controlled team and -1 against, summed over the episode's "
+    "steps and counted once: the team return), the paper's metric for GFootball; team_* fields "
+    "are the same numbers"
 )
 
 EVAL_POLICY = (
@@ -161,7 +169,9 @@ def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: 
         "final_metric_deterministic": final_metric(cb.evaluations, "deterministic_mean"),
         "final_metric_note": "mean of the last ten evaluations (the paper's protocol)",
         "eval_policy": EVAL_POLICY,
-        "reward_convention": REWARD_CONVENTION,
+        "reward_convention": (
+            FOOTBALL_REWARD_CONVENTION if is_football(args.task) else REWARD_CONVENTION
+        ),
         "agent_steps": steps,
         "train_episodes": cb.episodes(),
         "eval_every_episodes": cb.eval_every,
@@ -221,7 +231,7 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
     env_kwargs = args.env_kwargs()
 
     base = VecMonitor(
-        make_vmpe_vec_env(num_arenas=args.ppo.num_arenas, seed=args.seed, **env_kwargs)
+        make_task_vec_env(num_arenas=args.ppo.num_arenas, seed=args.seed, **env_kwargs)
     )
     normalizer: VecNormalize | None = None
     if folder is not None and (folder / "vecnormalize.pkl").exists():
@@ -229,7 +239,7 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
     elif args.ppo.normalize_reward:
         normalizer = VecNormalize(base, norm_obs=False, norm_reward=True, gamma=args.ppo.gamma)
     venv: VecEnv = normalizer if normalizer is not None else base
-    eval_env = make_vmpe_vec_env(num_arenas=args.eval_episodes, **env_kwargs)
+    eval_env = make_task_vec_env(num_arenas=args.eval_episodes, **env_kwargs)
 
     state = None
     if folder is not None:
