@@ -9,7 +9,16 @@ from pathlib import Path
 import pytest
 
 import vmpe
-from baselines.config import ARCHS, PAIRS, REPRS, TASKS, TrainArgs, check_args
+from baselines.config import (
+    ARCHS,
+    FOOTBALL_TASKS,
+    PAIRS,
+    REPRS,
+    TASKS,
+    VMPE_TASKS,
+    TrainArgs,
+    check_args,
+)
 from baselines.train import build_parser
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -27,12 +36,14 @@ def test_importing_the_config_loads_no_torch_sb3_or_supersuit() -> None:
 
 
 def test_tables_are_derived_from_one_source() -> None:
-    assert TASKS == {
+    vmpe_part = {task: TASKS[task] for task in VMPE_TASKS}
+    assert vmpe_part == {
         "navigation": "cooperative_navigation_v1",
         "prey_predator": "prey_predator_v1",
         "push": "cooperative_push_v1",
     }
-    assert tuple(TASKS.values()) == vmpe.TASKS
+    assert tuple(vmpe_part.values()) == vmpe.TASKS
+    assert TASKS == {**vmpe_part, **{t: s for t, (s, _) in FOOTBALL_TASKS.items()}}
     assert REPRS == ("pixels", "segmentation", "tracklets", "state")
     assert ARCHS == ("cnn", "mlp", "gcn")
     assert {rep for rep, _ in PAIRS} == set(REPRS)

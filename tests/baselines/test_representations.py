@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import vmpe
-from baselines.config import TASKS
+from baselines.config import VMPE_TASKS
 from baselines.envs import PixelObservation, make_vmpe_vec_env
 from baselines.representations import PixelsVecEnv, SegmentationVecEnv, TrackletVecEnv
 from wrappers import SegmentationWrapper, SemanticTrackletWrapper
@@ -23,7 +23,7 @@ def _step_all(venv, steps: int, seed: int = 0):
     return out
 
 
-@pytest.mark.parametrize("task", list(TASKS))
+@pytest.mark.parametrize("task", list(VMPE_TASKS))
 @pytest.mark.parametrize("rep", ["pixels", "segmentation", "tracklets"])
 def test_observations_fit_their_space(task: str, rep: str) -> None:
     venv = make_vmpe_vec_env(task, 2, representation=rep, seed=0)
