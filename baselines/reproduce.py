@@ -44,10 +44,13 @@ from baselines.config import (
     add_engine_arguments,
     available_cores,
     check_engine,
+    check_football,
     from_dict,
+    is_football,
+    paper_factor,
     to_dict,
 )
-from baselines.envs import make_vmpe_vec_env
+from baselines.envs import make_task_vec_env, make_vmpe_vec_env
 from baselines.evaluation import paper_reward, random_act, team_returns
 from baselines.report import claims, curves_png, table1, table2, unseen_of
 from baselines.results import read_json, versions, write_json
@@ -74,6 +77,8 @@ class Tier:
         ppo: PPO hyperparameters (the same for every representation).
         references: also run the reference pairs (``baselines.config.REFERENCES``, e.g.
             State+MLP on the ground-truth vectors) on every Table I cell and seed.
+        pairs: the (representation, architecture) pairs of the comparison (default: every one
+            of ``baselines.config.BASELINES``).
     """
 
     name: str
@@ -88,6 +93,7 @@ class Tier:
     ppo: PPOConfig = field(default_factory=PPOConfig)
     references: bool = True
     task_timesteps: dict[str, int] = field(default_factory=dict)
+    pairs: tuple[tuple[str, str], ...] | None = None
 
     def budget(self, task: str) -> int:
         """Agent-steps per run of ``task``."""
@@ -144,16 +150,31 @@ TIERS: dict[str, Tier] = {
         eval_episodes=100,
         dropout_cells=TABLE2_ROWS,
     ),
+    "football": Tier(
+        "football",
+        cells=(("football_3v1", 3), ("football_pass_shoot", 2)),
+        seeds=(0, 1, 2),
+        # To be sized: a first guess, not measured against learning yet (issue 17 measured
+        # 100k steps in 10-20 min per core on the SMM image; docs/football.md).
+        timesteps=1_000_000,
+        evaluations=40,
+        eval_episodes=20,
+        dropout_cells=(),
+        references=False,
+        pairs=(("tracklets", "gcn"), ("pixels", "cnn")),
+    ),
 }
 """The tiers: ``smoke`` (seconds), ``cpu`` (the N = 3 columns at 300k agent-steps), ``paper``
 (all six columns of Table I and the three rows of Table II at 1M agent-steps, 3 seeds),
-``large`` (a cluster)."""
+``large`` (a cluster), ``football`` (GFootball, the paper's Table III: 3 vs 1 with keeper N = 3
+and pass and shoot with keeper N = 2, Tracklets+GCN vs None+CNN, 3 seeds; its budget is still to
+be sized; needs gfootball, ``bash scripts/setup_football.sh``)."""
 
 
 def plan(tier: Tier, out: Path) -> list[TrainArgs]:
     """Every run of a tier, slowest first (CNN runs), each in its own directory."""
     runs = []
-    for (rep, arch), _ in BASELINES.items():
+    for rep, arch in tier.pairs or tuple(BASELINES):
         for task, n in tier.cells:
             for seed in tier.seeds:
                 runs.append(_args(tier, out, task, n, rep, arch, seed, 0.0))
@@ -337,8 +358,13 @@ def random_reference(
 
     out: dict[tuple[str, int], tuple[float, float]] = {}
     for task, n in tier.cells:
-        # Random actions ignore what they see: the state vectors skip the rendering.
-        venv = make_vmpe_vec_env(task, tier.eval_episodes, representation="state", N=n)
+        # Random actions ignore what they see: the state vectors skip the rendering (GFootball
+        # has none: its pixels; its paper reward is the score difference, factor 1).
+        if is_football(task):
+            venv = make_task_vec_env(task, tier.eval_episodes, representation="pixels", N=n)
+        else:
+            venv = make_vmpe_vec_env(task, tier.eval_episodes, representation="state", N=n)
+        factor = paper_factor(task, n)
         n_actions = int(venv.action_space.n)
         per_seed = []
         for s in tier.seeds:
@@ -350,7 +376,7 @@ def random_reference(
                         n,
                         EVAL_SEED + 1000 * s,
                     ),
-                    n,
+                    factor,
                 ).mean()
                 for r in range(repeats)
             ]
@@ -373,7 +399,9 @@ def estimate_hours(runs: list[TrainArgs], rates: dict[str, float]) -> list[float
     """
     hours = []
     for args in runs:
-        rate = rates.get(f"{args.repr}+{args.arch} N={args.agents}")
+        # The measured rates are vmpe's; GFootball's are not measured yet (nan).
+        key = f"{args.repr}+{args.arch} N={args.agents}"
+        rate = None if is_football(args.task) else rates.get(key)
         # Every evaluation plays each episode twice: sampled and most likely actions.
         steps = args.total_timesteps() + 2 * args.evaluations * args.eval_episodes * (
             args.episode_steps * args.agents
@@ -390,7 +418,8 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
     print(f"{tier.name} tier: {len(runs)} runs, {jobs} at a time (rates: {RATES})", file=log)
     for args, h in zip(runs, hours, strict=True):
         name = Path(args.out).name
-        print(f"  {name}: {args.total_timesteps():,} agent-steps, ~{h * 60:.0f} min", file=log)
+        cost = "no measured rate" if np.isnan(h) else f"~{h * 60:.0f} min"
+        print(f"  {name}: {args.total_timesteps():,} agent-steps, {cost}", file=log)
     serial = float(np.nansum(hours))
     missing = int(np.isnan(hours).sum())
     # Parallel runs share the cores: at best they gain min(jobs, cores) over one at a time.
@@ -620,6 +649,9 @@ def main(argv: list[str] | None = None) -> int:
     engine = {"engine": ns.engine, "address": ns.address, "num_env_runners": ns.num_env_runners}
     try:
         check_engine(**engine)
+        for task, n in tier.cells:
+            if is_football(task):
+                check_football(task, n)  # gfootball present (its set-up script named if not)
         if ns.engine == "rllib":
             from baselines.rllib_engine import require_rllib
 

@@ -16,7 +16,7 @@ from baselines.config import FOOTBALL_SETUP, FOOTBALL_TASKS, TASKS, TrainArgs, c
 
 REPO = Path(__file__).resolve().parents[2]
 
-pytestmark = pytest.mark.skipif(
+no_gfootball = pytest.mark.skipif(
     importlib.util.find_spec("gfootball") is not None, reason="gfootball is installed here"
 )
 
@@ -28,11 +28,13 @@ def test_football_tasks_are_in_the_one_table() -> None:
     assert set(FOOTBALL_TASKS) <= set(TASKS)
 
 
+@no_gfootball
 def test_check_args_names_the_setup_script() -> None:
     with pytest.raises(ValueError, match=re.escape(FOOTBALL_SETUP)):
         check_args(TrainArgs(task="football_3v1", agents=3))
 
 
+@no_gfootball
 def test_train_cli_without_gfootball(tmp_path: Path) -> None:
     done = run_cli(
         "baselines.train", "--task", "football_3v1", "--out", str(tmp_path / "r"), "--no-progress"
@@ -51,3 +53,22 @@ def test_baselines_imports_no_football() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=REPO
     ).stdout.strip()
     assert out == "[]"
+
+
+def test_football_tier_plan(tmp_path: Path) -> None:
+    from baselines.reproduce import TIERS, plan
+
+    runs = plan(TIERS["football"], tmp_path)
+    assert len(runs) == 2 * 2 * 3  # two cells, Tracklets+GCN and None+CNN, three seeds
+    assert {(r.task, r.agents) for r in runs} == {("football_3v1", 3), ("football_pass_shoot", 2)}
+    assert {r.baseline for r in runs} == {"Tracklets+GCN", "None+CNN"}
+    done = run_cli("baselines.reproduce", "--tier", "football", "--plan", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    assert "football tier: 12 runs" in done.stdout and "no measured rate" in done.stdout
+
+
+@no_gfootball
+def test_football_tier_without_gfootball(tmp_path: Path) -> None:
+    done = run_cli("baselines.reproduce", "--tier", "football", "--out", str(tmp_path))
+    assert done.returncode == 2
+    assert FOOTBALL_SETUP in done.stderr and "Traceback" not in done.stderr
