@@ -24,7 +24,15 @@ from typing import Any
 import torch
 
 from baselines.checkpoints import CheckpointError, check_spaces, load_model, resolve_model_path
-from baselines.config import DEVICES, TASKS, TrainArgs, check_args, from_dict, paper_factor
+from baselines.config import (
+    DEVICES,
+    TASKS,
+    TrainArgs,
+    check_args,
+    from_dict,
+    is_football,
+    paper_factor,
+)
 from baselines.envs import make_task_vec_env
 from baselines.evaluation import evaluate_policy, model_act, random_act, summarize, team_returns
 from baselines.gif import record_gif
@@ -97,6 +105,10 @@ def evaluate(
         act = random_act(venv.num_envs, int(venv.action_space.n), seed)
         rand = team_returns(act, venv, args.agents, seed)
         out["random"] = summarize(rand, factor)
+    if gif is not None and is_football(args.task):
+        raise ValueError(
+            f"--gif records vmpe episodes only; {args.task} has none yet (docs/football.md)"
+        )
     if gif is not None:
         one = make_task_vec_env(num_arenas=1, **args.env_kwargs())
         out["gif"] = str(record_gif(model_act(model), one, gif, seed=seed))
