@@ -2,8 +2,9 @@
 
 Command lines: ``python -m baselines.train`` (one run), ``python -m baselines.evaluate``
 (a checkpoint's mean and std, a GIF with tracks), ``python -m baselines.reproduce`` (Table I
-and II layouts, tiers ``smoke``, ``cpu``, ``large``) and ``python -m baselines.main_job``
-(a few minutes of Tracklets+GCN, its curve and GIFs vs a random policy).
+and II layouts, tiers ``smoke``, ``cpu``, ``paper``, ``large``, ``football``) and
+``python -m baselines.main_job`` (a few minutes of Tracklets+GCN, its curve and GIFs vs a random
+policy).
 
 Modules: ``networks`` (GCN, tracklet MLP, small CNN, vector MLP as plain torch modules),
 ``extractors`` (those as SB3 features extractors), ``representations``

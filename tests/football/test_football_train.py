@@ -1,8 +1,8 @@
 """Tiny-budget PPO on GFootball through the baselines' generic PettingZoo path (as for mpe2):
 Tracklets+GCN on the SMM image, and None+CNN on the same image with each agent's identity plane.
 
-This checks the code, not the learning. ``baselines.train --task`` does not take GFootball yet:
-its task table is vmpe's (see docs/football.md).
+This checks the code, not the learning. ``baselines.train --task football_...`` goes through
+``baselines.envs.make_football_vec_env`` (the same path; test_football_cli.py).
 """
 
 from __future__ import annotations
