@@ -79,3 +79,29 @@ def test_random_push_leaves_room_to_learn() -> None:
     venv = make_vmpe_vec_env("push", 8, representation="state", N=3)
     team = team_returns(random_act(venv.num_envs, 5, 0), venv, 3, seed=0)
     assert 3 * team.mean() < -250
+
+
+class _UnevenEpisodes:
+    """A stand-in VecEnv of 3 arenas x 2 slots whose episodes end after 2, 4 and 3 steps (as
+    GFootball's do, when the engine says), then restart; each slot gets reward 1 a step."""
+
+    num_envs = 6
+    lengths = np.array([2, 4, 3])
+
+    def seed(self, seed: int) -> None:
+        pass
+
+    def reset(self) -> np.ndarray:
+        self.t = np.zeros(3, np.int64)
+        return np.zeros((6, 1))
+
+    def step(self, actions: np.ndarray) -> tuple:
+        self.t += 1
+        done = self.t >= self.lengths
+        self.t[done] = 0
+        return np.zeros((6, 1)), np.ones(6, np.float32), np.repeat(done, 2), [{}] * 6
+
+
+def test_team_returns_count_each_arenas_first_episode() -> None:
+    team = team_returns(lambda obs: np.zeros(len(obs)), _UnevenEpisodes(), 2, seed=0)
+    assert team.tolist() == [2.0, 4.0, 3.0]
