@@ -86,6 +86,10 @@ def evaluate(
     changes = {k: v for k, v in (("task", task), ("agents", agents)) if v is not None}
     args = dataclasses.replace(args, **changes)
     check_args(args)
+    if gif is not None and is_football(args.task):
+        raise ValueError(
+            f"--gif records vmpe episodes only; {args.task} has none yet (docs/football.md)"
+        )
     venv = make_task_vec_env(num_arenas=episodes, **args.env_kwargs())
     check_spaces(model, venv, path)
     factor = paper_factor(args.task, args.agents)
@@ -105,10 +109,6 @@ def evaluate(
         act = random_act(venv.num_envs, int(venv.action_space.n), seed)
         rand = team_returns(act, venv, args.agents, seed)
         out["random"] = summarize(rand, factor)
-    if gif is not None and is_football(args.task):
-        raise ValueError(
-            f"--gif records vmpe episodes only; {args.task} has none yet (docs/football.md)"
-        )
     if gif is not None:
         one = make_task_vec_env(num_arenas=1, **args.env_kwargs())
         out["gif"] = str(record_gif(model_act(model), one, gif, seed=seed))
