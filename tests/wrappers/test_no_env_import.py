@@ -1,4 +1,5 @@
-"""``wrappers`` never imports an env: neither the GFootball adapter nor gfootball itself."""
+"""``wrappers`` is for any visual env: it never imports an env (``vmpe``, the GFootball adapter
+``football``, gfootball itself)."""
 
 from __future__ import annotations
 
@@ -8,10 +9,10 @@ import sys
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parents[2] / "wrappers"
-ENVS = ("football", "gfootball", "gfootball_engine")
+ENVS = ("vmpe", "football", "gfootball", "gfootball_engine")
 
 
-def test_no_module_of_wrappers_imports_football_or_gfootball() -> None:
+def test_no_module_of_wrappers_imports_an_env() -> None:
     offenders = []
     for path in sorted(PACKAGE.rglob("*.py")):
         for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
@@ -22,9 +23,10 @@ def test_no_module_of_wrappers_imports_football_or_gfootball() -> None:
                 names = [node.module]
             offenders += [f"{path.name}: {n}" for n in names if n.split(".")[0] in ENVS]
     assert offenders == []
+    assert len(list(PACKAGE.glob("*.py"))) > 5
 
 
-def test_importing_wrappers_loads_no_football_module() -> None:
+def test_importing_wrappers_loads_no_env_module() -> None:
     code = (
         "import sys, wrappers, wrappers.drawing, wrappers.mot;"
         f"print(sorted(m for m in sys.modules if m.split('.')[0] in {ENVS!r}))"
