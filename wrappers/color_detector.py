@@ -183,7 +183,7 @@ class ColorDetector:
             idx = np.arange(height * width)
             y, x = np.divmod(idx, width)
         else:
-            # Skips the background, most of a frame: 11 % of Tracklets+GCN training time.
+            # Skips the background, most of a frame: saves 11 % of Tracklets+GCN training CPU.
             background = cv2.inRange(image, self._background_low, self._background_high)
             points = cv2.findNonZero(cv2.bitwise_not(background))
             if points is None:
