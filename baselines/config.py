@@ -187,6 +187,10 @@ class TrainArgs:
             was not seen (tracklets only; see ``wrappers.graph.TrackletGraphs``).
         evaluations: number of evaluations over the run (the paper: 60, every 1,000 episodes).
         eval_episodes: episodes per evaluation (the paper: 100).
+        eval_every_episodes: evaluate every this many training episodes instead (0: spread
+            ``evaluations`` evenly over the budget). GFootball's episodes end when the engine
+            says, so there the finished episodes are counted (the paper: every 100); vmpe's
+            have a fixed length.
         checkpoints: checkpoints over the run (plus the final one).
         max_minutes: stop training after this wall time (0: no limit); the run then ends early.
         progress: show a progress bar.
@@ -214,6 +218,7 @@ class TrainArgs:
     unseen: str = "keep"
     evaluations: int = 40
     eval_episodes: int = 20
+    eval_every_episodes: int = 0
     checkpoints: int = 4
     max_minutes: float = 0.0
     progress: bool = True
@@ -245,7 +250,10 @@ class TrainArgs:
         return rollouts * self.rollout_steps
 
     def eval_every(self) -> int:
-        """Training episodes (arena episodes) between evaluations, a multiple of num_arenas."""
+        """Training episodes (arena episodes) between evaluations: ``eval_every_episodes``, or
+        ``evaluations`` spread evenly over the budget (a multiple of num_arenas)."""
+        if self.eval_every_episodes:
+            return self.eval_every_episodes
         episodes = self.total_timesteps() // (self.agents * self.episode_steps)
         arenas = self.ppo.num_arenas
         rounds = max(1, round(episodes / arenas / max(1, self.evaluations)))
@@ -332,6 +340,11 @@ def check_args(args: TrainArgs) -> None:
         raise ValueError(f"--timesteps must be >= 1, got {args.timesteps}")
     if args.evaluations < 1 or args.eval_episodes < 1:
         raise ValueError("--evaluations and --eval-episodes must be >= 1")
+    if args.eval_every_episodes < 0:
+        raise ValueError(
+            f"--eval-every-episodes must be >= 0 (0: --evaluations spread over the budget), "
+            f"got {args.eval_every_episodes}"
+        )
     if args.ppo.n_steps < 1 or args.ppo.num_arenas < 1:
         raise ValueError("PPOConfig.n_steps and PPOConfig.num_arenas must be >= 1")
 

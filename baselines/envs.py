@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -61,21 +62,19 @@ def make_task_vec_env(task: str, num_arenas: int, **kwargs: Any) -> VecEnv:
     return make_vmpe_vec_env(task, num_arenas, **kwargs)
 
 
-def make_football_vec_env(
+def make_football_env(
     task: str,
-    num_arenas: int,
     *,
     representation: str,
     N: int = 3,
-    seed: int | None = None,
     k: int = 6,
     history: int = 4,
     drop_rate: float = 0.0,
     unseen: str = "keep",
     image_size: int = 84,
-) -> VecEnv:
-    """``num_arenas`` copies of a GFootball task (``baselines.config.FOOTBALL_TASKS``) as a VecEnv
-    of ``num_arenas * N`` slots, through :func:`make_pettingzoo_vec_env`.
+) -> ParallelEnv:
+    """One arena of a GFootball task (``baselines.config.FOOTBALL_TASKS``) as a PettingZoo
+    ParallelEnv with the representation's observations.
 
     ``pixels``: the SMM image (``football.parallel_env``'s default, 288 x 216) resized to
     ``image_size`` with each agent's identity plane (:class:`PixelObservation`). ``tracklets``:
@@ -94,22 +93,23 @@ def make_football_vec_env(
     import football
     from wrappers import SemanticTrackletWrapper
 
-    scenario = TASKS[task]
-
-    def pixels() -> PixelObservation:
-        env = football.parallel_env(scenario, N)
+    env = football.parallel_env(TASKS[task], N)
+    if representation == "pixels":
         return PixelObservation(env, image_source="observation", image_size=image_size)
+    roles = ColorDetector(env.unwrapped.palette).roles
+    tracker = Tracker(football.team_role_distance(roles, env.possible_agents))
+    return SemanticTrackletWrapper(
+        env, k=k, history=history, drop_rate=drop_rate, unseen=unseen, tracker=tracker
+    )
 
-    def tracklets() -> SemanticTrackletWrapper:
-        env = football.parallel_env(scenario, N)
-        roles = ColorDetector(env.unwrapped.palette).roles
-        tracker = Tracker(football.team_role_distance(roles, env.possible_agents))
-        return SemanticTrackletWrapper(
-            env, k=k, history=history, drop_rate=drop_rate, unseen=unseen, tracker=tracker
-        )
 
+def make_football_vec_env(
+    task: str, num_arenas: int, *, seed: int | None = None, **kwargs: Any
+) -> VecEnv:
+    """``num_arenas`` copies of :func:`make_football_env` (``kwargs`` are its) as a VecEnv of
+    ``num_arenas * N`` slots, through :func:`make_pettingzoo_vec_env`."""
     return make_pettingzoo_vec_env(
-        pixels if representation == "pixels" else tracklets, num_arenas, seed=seed
+        functools.partial(make_football_env, task, **kwargs), num_arenas, seed=seed
     )
 
 

@@ -33,9 +33,9 @@ from baselines.config import (
     is_football,
     paper_factor,
 )
-from baselines.envs import make_task_vec_env
+from baselines.envs import make_football_env, make_task_vec_env
 from baselines.evaluation import evaluate_policy, model_act, random_act, summarize, team_returns
-from baselines.gif import record_gif
+from baselines.gif import record_gif, record_parallel_gif
 from baselines.train import EVAL_SEED
 
 
@@ -86,10 +86,6 @@ def evaluate(
     changes = {k: v for k, v in (("task", task), ("agents", agents)) if v is not None}
     args = dataclasses.replace(args, **changes)
     check_args(args)
-    if gif is not None and is_football(args.task):
-        raise ValueError(
-            f"--gif records vmpe episodes only; {args.task} has none yet (docs/football.md)"
-        )
     venv = make_task_vec_env(num_arenas=episodes, **args.env_kwargs())
     check_spaces(model, venv, path)
     factor = paper_factor(args.task, args.agents)
@@ -109,7 +105,11 @@ def evaluate(
         act = random_act(venv.num_envs, int(venv.action_space.n), seed)
         rand = team_returns(act, venv, args.agents, seed)
         out["random"] = summarize(rand, factor)
-    if gif is not None:
+    if gif is not None and is_football(args.task):
+        kwargs = {k: v for k, v in args.env_kwargs().items() if k != "task"}
+        one_arena = make_football_env(args.task, **kwargs)
+        out["gif"] = str(record_parallel_gif(model_act(model), one_arena, gif, seed=seed))
+    elif gif is not None:
         one = make_task_vec_env(num_arenas=1, **args.env_kwargs())
         out["gif"] = str(record_gif(model_act(model), one, gif, seed=seed))
         one.close()

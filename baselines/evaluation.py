@@ -124,8 +124,14 @@ def summarize(team: np.ndarray, n_agents: int) -> dict[str, float]:
     }
 
 
-def final_metric(evaluations: list[dict[str, Any]], key: str = "mean", last: int = 10) -> float:
-    """The protocol's final metric: the mean of ``key`` over the last ``last`` evaluations."""
+def final_metric(
+    evaluations: list[dict[str, Any]], key: str = "mean", last: int = 10, best: bool = False
+) -> float:
+    """The protocol's final metric: the mean of ``key`` over the last ``last`` evaluations (the
+    paper on VMPE), or with ``best`` the largest ``key`` of any evaluation (the paper on
+    GFootball: the best policy's average score difference, Colas et al.'s absolute metric)."""
     if not evaluations:
         return float("nan")
+    if best:
+        return float(max(e[key] for e in evaluations))
     return float(np.mean([e[key] for e in evaluations[-last:]]))

@@ -1,15 +1,19 @@
-"""A GIF of one episode of a policy, with the tracks drawn over the frames (tracklets runs)."""
+"""A GIF of one episode of a policy, with the tracks drawn over the frames (tracklets runs): of a
+vmpe representation env (:func:`record_gif`) or of any PettingZoo ParallelEnv, e.g. GFootball's
+(:func:`record_parallel_gif`)."""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from pettingzoo import ParallelEnv
 from stable_baselines3.common.vec_env import VecEnv
 
 from baselines.evaluation import ActFn
 from baselines.representations import TrackletVecEnv
-from wrappers import draw_tracks, save_gif
+from wrappers import SemanticTrackletWrapper, draw_tracks, draw_wrapper, save_gif
 
 
 def _frame(venv: VecEnv, agent: int, scale: int) -> np.ndarray:
@@ -45,4 +49,43 @@ def record_gif(
         if dones.any():
             break  # the env has reset itself; the last frame is the terminal one
         frames.append(_frame(venv, agent, scale))
+    return save_gif(path, frames, fps=10.0)
+
+
+def _batch(observations: dict[str, Any], agents: list[str]) -> Any:
+    """The agents' observations as one batch, like the vector env's slots of one arena."""
+    first = observations[agents[0]]
+    if isinstance(first, dict):
+        return {key: np.stack([observations[a][key] for a in agents]) for key in first}
+    return np.stack([observations[a] for a in agents])
+
+
+def record_parallel_gif(
+    act: ActFn, env: ParallelEnv, path: str | Path, seed: int, agent: int = 0, scale: int = 2
+) -> Path:
+    """Play one episode of a PettingZoo ParallelEnv (e.g. ``baselines.envs.make_football_env``)
+    into a GIF; ``act`` gets the agents' observations batched in ``possible_agents`` order.
+
+    A ``SemanticTrackletWrapper`` env shows its tracks, their trails and agent ``agent``'s graph
+    (``wrappers.draw_wrapper``); any other env its shared image (``env.unwrapped.state()``),
+    upscaled.
+    """
+    agents = list(env.possible_agents)
+    observations, _ = env.reset(seed=seed)
+
+    def frame() -> np.ndarray:
+        if isinstance(env, SemanticTrackletWrapper):
+            return draw_wrapper(env, agents[agent], scale=scale)
+        return draw_tracks(np.asarray(env.unwrapped.state()), [], scale=scale)
+
+    frames = [frame()]
+    while env.agents:
+        actions = act(_batch(observations, agents))
+        observations, _, terminations, truncations, _ = env.step(
+            dict(zip(agents, actions, strict=True))
+        )
+        frames.append(frame())
+        if any(terminations.values()) or any(truncations.values()):
+            break
+    env.close()
     return save_gif(path, frames, fps=10.0)

@@ -1,7 +1,9 @@
-"""The paper's VMPE numbers (Liu et al., IROS 2021): Table I (final metrics) and Table II (dropout).
+"""The paper's numbers (Liu et al., IROS 2021): Table I (VMPE final metrics), Table II (VMPE
+dropout) and Table III (GFootball score differences).
 
-Mean and ± over the paper's runs, in its convention (the shared team reward summed over steps and
-agents). The paper trained with MADDPG for 60,000 episodes; these baselines use PPO.
+Mean and ± over the paper's runs, in its convention (VMPE: the shared team reward summed over
+steps and agents; GFootball: the score difference). The paper trained VMPE with MADDPG for 60,000
+episodes and GFootball with PPO; these baselines use PPO.
 """
 
 from __future__ import annotations
@@ -63,8 +65,36 @@ TABLE2: dict[tuple[str, int], dict[float, tuple[float, float]]] = {
 }
 """Table II (Tracklets+GCN): (task, N) -> drop rate -> (mean, ±)."""
 
+TABLE3: dict[str, dict[tuple[str, int], tuple[float, float]]] = {
+    "None+CNN": {
+        ("football_11v11", 3): (-1.50, 0.7),
+        ("football_11v11", 5): (-0.75, 0.5),
+        ("football_lazy", 3): (0.10, 0.1),
+        ("football_3v1", 3): (0.05, 0.07),
+        ("football_run_pass_shoot", 2): (0.03, 0.06),
+        ("football_pass_shoot", 2): (0.08, 0.05),
+    },
+    "Tracklets+GCN": {
+        ("football_11v11", 3): (0.54, 1.3),
+        ("football_11v11", 5): (1.67, 1.8),
+        ("football_lazy", 3): (0.75, 0.3),
+        ("football_3v1", 3): (0.98, 0.07),
+        ("football_run_pass_shoot", 2): (0.70, 0.11),
+        ("football_pass_shoot", 2): (0.94, 0.02),
+    },
+}
+"""Table III (GFootball, the best policy's average score difference): baseline -> (task, N) ->
+(mean, ±), keyed by ``baselines.config.FOOTBALL_TASKS``' names."""
+
+TABLE3_COLUMNS: tuple[tuple[str, int], ...] = tuple(TABLE3["Tracklets+GCN"])
+
 TASK_TITLES = {
     "navigation": "Visual Cooperative Navigation",
     "prey_predator": "Visual Prey and Predator",
     "push": "Visual Cooperative Push",
+    "football_11v11": "11 vs 11",
+    "football_lazy": "Single goal vs lazy",
+    "football_3v1": "3 vs 1 with keeper",
+    "football_run_pass_shoot": "Run, pass and shoot with keeper",
+    "football_pass_shoot": "Pass and shoot with keeper",
 }

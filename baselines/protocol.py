@@ -13,8 +13,10 @@ import math
 import time
 from typing import Any
 
-from baselines.config import TrainArgs, paper_factor
-from baselines.evaluation import evaluate_policy
+import numpy as np
+
+from baselines.config import TrainArgs, is_football, paper_factor
+from baselines.evaluation import evaluate_policy, final_metric
 from baselines.results import versions
 
 EVAL_SEED = 10_000
@@ -45,6 +47,7 @@ class ProtocolBook:
         self.next_eval: int = int(state.get("next_eval", self.eval_every))
         self.wall_before: float = float(state.get("wall_time_s", 0.0))
         self.eval_time: float = float(state.get("eval_time_s", 0.0))
+        self.finished_episodes: int = int(state.get("finished_episodes", 0))
         self.started = time.perf_counter()
         self.stopped_by_time = False
 
@@ -53,8 +56,22 @@ class ProtocolBook:
         return self.wall_before + time.perf_counter() - self.started
 
     def episodes(self) -> int:
-        """Training episodes finished so far (all arenas' episodes)."""
+        """Training episodes finished so far (all arenas' episodes): counted on GFootball,
+        whose episodes end when the engine says; from the agent-steps on vmpe, whose episodes
+        all have the task's length."""
+        if is_football(self.args.task):
+            return self.finished_episodes
         return self.num_timesteps // (self.args.agents * self.args.episode_steps)
+
+    def count_finished(self, dones: Any) -> None:
+        """Count the arena episodes that ended in this step (``dones``: one flag per slot; an
+        arena's agents end together)."""
+        self.finished_episodes += int(np.count_nonzero(dones)) // self.args.agents
+
+    def final_metric(self, key: str = "mean") -> float:
+        """The run's final metric of ``key`` so far: the best evaluation on GFootball, the mean
+        of the last ten on vmpe (``baselines.evaluation.final_metric``)."""
+        return final_metric(self.evaluations, key, best=is_football(self.args.task))
 
     def state(self) -> dict[str, Any]:
         """What ``--resume`` needs to continue the protocol."""
@@ -63,6 +80,7 @@ class ProtocolBook:
             "next_eval": self.next_eval,
             "wall_time_s": self.wall_time(),
             "eval_time_s": self.eval_time,
+            "finished_episodes": self.finished_episodes,
             "num_timesteps": self.num_timesteps,
         }
 

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from baselines.config import PAIRS
-from baselines.paper import TABLE1, TABLE1_COLUMNS, TABLE2, TASK_TITLES
+from baselines.paper import TABLE1, TABLE1_COLUMNS, TABLE2, TABLE3, TABLE3_COLUMNS, TASK_TITLES
 
 Key = tuple[str, int]
 
@@ -90,6 +90,37 @@ def table1(
     return "\n".join(lines)
 
 
+def table3(
+    results: list[dict[str, Any]],
+    reference: Reference | None = None,
+    metric: str = "final_metric",
+    digits: int = 2,
+) -> str:
+    """Table III layout (GFootball): rows = None+CNN and Tracklets+GCN, columns = the paper's six
+    tasks; each cell ours, then the paper's (``—`` where a task was not run). ``reference``: the
+    random policy's row. ``metric``: the runs' field to show."""
+    groups = group(results)
+    head = ["Inter. Rep.", "Arch."]
+    head += [f"{TASK_TITLES[task]} N={n}: ours / paper" for task, n in TABLE3_COLUMNS]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for name, paper_row in TABLE3.items():
+        label, arch = name.split("+")
+        cells = [label, arch]
+        for task, n in TABLE3_COLUMNS:
+            runs = groups.get((name, task, n, 0.0), [])
+            paper = _fmt(*paper_row[(task, n)], digits=digits)
+            ours = f"**{_fmt(*seed_stats(runs, metric), digits=digits)}**" if runs else "—"
+            cells.append(f"{ours} / {paper}")
+        lines.append("| " + " | ".join(cells) + " |")
+    if reference:
+        cells = ["Random policy", "—"]
+        for key in TABLE3_COLUMNS:
+            ref = reference.get(key)
+            cells.append(f"{_fmt(*ref, digits=digits)} / —" if ref else "— / —")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def table2(results: list[dict[str, Any]], rates: Iterable[float] = (0.0, 0.1, 0.2, 0.4)) -> str:
     """Table II layout: rows = (task, N), columns = drop rates; Tracklets+GCN, ours / paper."""
     groups = group(results)
@@ -149,6 +180,37 @@ def claims(results: list[dict[str, Any]], reference: Reference | None = None) ->
     return out
 
 
+def football_claims(results: list[dict[str, Any]], reference: Reference | None = None) -> list[str]:
+    """Table III's checks, one line each, with the numbers: Tracklets+GCN vs None+CNN on the
+    paper's metric (the best evaluation), and each against the random policy on the mean of the
+    last ten evaluations (a maximum over evaluations would favour any policy over one mean)."""
+    groups = group(results)
+    out = []
+    for task, n in TABLE3_COLUMNS:
+        gcn, cnn = (groups.get((name, task, n, 0.0)) for name in ("Tracklets+GCN", "None+CNN"))
+        if gcn and cnn:
+            (g, gs), (c, cs) = seed_stats(gcn), seed_stats(cnn)
+            verdict = "holds" if g - c > max(gs, cs) else "does NOT hold"
+            out.append(
+                f"- {TASK_TITLES[task]} N={n}: GCN beats None+CNN by more than the seed spread "
+                f"(best evaluation): {verdict} (GCN {g:.2f} ± {gs:.2f}, CNN {c:.2f} ± {cs:.2f})"
+            )
+        if not reference or (task, n) not in reference:
+            continue
+        r_mean, r_std = reference[(task, n)]
+        for name, runs in (("Tracklets+GCN", gcn), ("None+CNN", cnn)):
+            if not runs:
+                continue
+            m, sd = seed_stats(runs, "final_metric_last_ten")
+            verdict = "yes" if m - r_mean > max(sd, r_std) else "no"
+            out.append(
+                f"- {TASK_TITLES[task]} N={n}: {name} beats the random policy by more than the "
+                f"seed spread (mean of the last ten evaluations): {verdict} ({m:.2f} ± {sd:.2f} "
+                f"vs {r_mean:.2f} ± {r_std:.2f})"
+            )
+    return out
+
+
 def curves_png(
     results: list[dict[str, Any]], path: str | Path, reference: Reference | None = None
 ) -> Path:
@@ -176,7 +238,10 @@ def curves_png(
             length = min(len(r["evaluations"]) for r in runs)
             if length == 0:
                 continue
-            steps = np.array([e["agent_steps"] for e in runs[0]["evaluations"][:length]])
+            # Mean over seeds: GFootball's evaluations fall at different agent-steps per seed.
+            steps = np.array(
+                [[e["agent_steps"] for e in r["evaluations"][:length]] for r in runs]
+            ).mean(axis=0)
             values = np.array([[e["mean"] for e in r["evaluations"][:length]] for r in runs])
             ax.plot(steps, values.mean(axis=0), label=label)
             ax.fill_between(steps, values.min(axis=0), values.max(axis=0), alpha=0.2)

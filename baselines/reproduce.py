@@ -52,7 +52,16 @@ from baselines.config import (
 )
 from baselines.envs import make_task_vec_env, make_vmpe_vec_env
 from baselines.evaluation import paper_reward, random_act, team_returns
-from baselines.report import claims, curves_png, table1, table2, unseen_of
+from baselines.report import (
+    Reference,
+    claims,
+    curves_png,
+    football_claims,
+    table1,
+    table2,
+    table3,
+    unseen_of,
+)
 from baselines.results import read_json, versions, write_json
 
 
@@ -79,6 +88,8 @@ class Tier:
             State+MLP on the ground-truth vectors) on every Table I cell and seed.
         pairs: the (representation, architecture) pairs of the comparison (default: every one
             of ``baselines.config.BASELINES``).
+        eval_every_episodes: evaluate every this many training episodes instead of spreading
+            ``evaluations`` over the budget (``TrainArgs.eval_every_episodes``; 0: spread).
     """
 
     name: str
@@ -94,6 +105,12 @@ class Tier:
     references: bool = True
     task_timesteps: dict[str, int] = field(default_factory=dict)
     pairs: tuple[tuple[str, str], ...] | None = None
+    eval_every_episodes: int = 0
+
+    @property
+    def football(self) -> bool:
+        """A GFootball tier (its report has the Table III layout)."""
+        return any(is_football(task) for task, _ in self.cells)
 
     def budget(self, task: str) -> int:
         """Agent-steps per run of ``task``."""
@@ -217,6 +234,7 @@ def _args(
         unseen=unseen,
         evaluations=tier.evaluations,
         eval_episodes=tier.eval_episodes,
+        eval_every_episodes=tier.eval_every_episodes,
         checkpoints=2,
         progress=False,
         ppo=tier.ppo,
@@ -470,8 +488,8 @@ def write_report(
     )
     wall = sum(r["wall_time_s"] for r in results)
     planned = len(results) if planned is None else planned
-    lines = [
-        f"# VMPE baselines: {tier.name} tier",
+    head = [
+        f"# {'GFootball' if tier.football else 'VMPE'} baselines: {tier.name} tier",
         "",
         f"- runs finished: {len(results)} of {planned}; train the missing ones with "
         f"`{command}`, rebuild this report from the records with `{command} --report-only`",
@@ -479,6 +497,54 @@ def write_report(
         f"- machines of the runs: {machines or '—'}",
         f"- wall time of the runs, summed: {wall / 3600:.1f} h (each run's command, commit, "
         f"machine and wall time are in its record, runs/NAME/results.json)",
+    ]
+    body = (
+        _football_body(tier, results, reference)
+        if tier.football
+        else _vmpe_body(tier, results, reference, first)
+    )
+    (out / "results.md").write_text("\n".join(head + body))
+    summary = {
+        "tier": tier.name,
+        "runs_finished": len(results),
+        "runs_planned": planned,
+        "wall_time_of_runs_s": round(wall, 1),
+        "random_policy": [
+            {"task": task, "agents": n, "mean": m, "std": sd}
+            for (task, n), (m, sd) in reference.items()
+        ],
+        "commits": commits,
+        "command": command,
+        "runs": [
+            {
+                k: r.get(k)
+                for k in (
+                    "baseline",
+                    "task",
+                    "agents",
+                    "seed",
+                    "drop_rate",
+                    "final_metric",
+                    "final_metric_team",
+                    "final_metric_deterministic",
+                    "agent_steps",
+                    "agent_steps_per_s",
+                    "wall_time_s",
+                )
+            }
+            | {"unseen": unseen_of(r)}
+            for r in results
+        ],
+    }
+    write_json(out / "summary.json", summary)
+    return summary
+
+
+def _vmpe_body(
+    tier: Tier, results: list[dict[str, Any]], reference: Reference, first: dict[str, Any]
+) -> list[str]:
+    """The report below its head for a vmpe tier: Table I and II layouts, checks, curves."""
+    return [
         f"- budget: {tier.budget_text()}, seeds "
         f"{list(tier.seeds)}, {tier.evaluations} evaluations of {tier.eval_episodes} episodes "
         f"per run; final metric = mean of the last ten evaluations; ± = std over seeds",
@@ -514,41 +580,44 @@ def write_report(
         "![training curves](curves.png)",
         "",
     ]
-    (out / "results.md").write_text("\n".join(lines))
-    summary = {
-        "tier": tier.name,
-        "runs_finished": len(results),
-        "runs_planned": planned,
-        "wall_time_of_runs_s": round(wall, 1),
-        "random_policy": [
-            {"task": task, "agents": n, "mean": m, "std": sd}
-            for (task, n), (m, sd) in reference.items()
-        ],
-        "commits": commits,
-        "command": command,
-        "runs": [
-            {
-                k: r.get(k)
-                for k in (
-                    "baseline",
-                    "task",
-                    "agents",
-                    "seed",
-                    "drop_rate",
-                    "final_metric",
-                    "final_metric_team",
-                    "final_metric_deterministic",
-                    "agent_steps",
-                    "agent_steps_per_s",
-                    "wall_time_s",
-                )
-            }
-            | {"unseen": unseen_of(r)}
-            for r in results
-        ],
-    }
-    write_json(out / "summary.json", summary)
-    return summary
+
+
+def _football_body(tier: Tier, results: list[dict[str, Any]], reference: Reference) -> list[str]:
+    """The report below its head for a GFootball tier: the Table III layout, checks, curves."""
+    return [
+        f"- budget: {tier.budget_text()}, seeds {list(tier.seeds)}; {tier.eval_episodes} "
+        f"evaluation episodes every {tier.eval_every_episodes} training episodes (the paper's "
+        "schedule); final metric = the best evaluation's mean score difference (the paper's "
+        "absolute metric); ± = std over seeds",
+        "- evaluation: actions sampled from the policy; the same episodes with the most likely "
+        "actions are in the last table",
+        "- images: the CNN and the detector see the super mini-map drawn as an RGB image "
+        "(docs/football.md); the paper's CNN saw rendered frames, and its detector was a YOLOv3",
+        "- PPO: one set of hyperparameters for both representations, vmpe's: "
+        + _ppo_text(tier.ppo),
+        "",
+        "## Table III layout: the best evaluation's score difference, ours / paper",
+        "",
+        table3(results, reference),
+        "",
+        "The random-policy row: uniformly random actions on the same evaluation episodes "
+        f"({RANDOM_REPEATS} repeats per seed): one mean, not the best of many evaluations.",
+        "",
+        "## The mean of the last ten evaluations (vmpe's final metric), ours / paper's best",
+        "",
+        table3(results, reference, metric="final_metric_last_ten"),
+        "",
+        "## Checks",
+        "",
+        *(football_claims(results, reference) or ["- no comparable runs"]),
+        "",
+        "## Most likely actions (deterministic evaluation): the best evaluation, ours / paper",
+        "",
+        table3(results, None, metric="final_metric_deterministic"),
+        "",
+        "![training curves](curves.png)",
+        "",
+    ]
 
 
 def _counts(values: Any) -> str:

@@ -71,6 +71,11 @@ FOOTBALL_REWARD_CONVENTION = (
     "are the same numbers"
 )
 
+FOOTBALL_FINAL_METRIC = (
+    "the best evaluation's mean (the paper's GFootball protocol: the best policy's average "
+    "score difference over its evaluation episodes, Colas et al.'s absolute metric)"
+)
+
 EVAL_POLICY = (
     "stochastic: actions sampled from the policy (PIC evaluates with its exploration noise on); "
     "deterministic_* fields: the same episodes with the most likely actions"
@@ -107,10 +112,11 @@ class ProtocolCallback(ProtocolBook, BaseCallback):
         self.logger.record("eval/mean_reward", row["mean"])
         self.logger.record("eval/team_return", row["team_mean"])
         self.logger.record("eval/deterministic_mean_reward", row["deterministic_mean"])
-        self.logger.record("eval/final_metric", final_metric(self.evaluations))
+        self.logger.record("eval/final_metric", self.final_metric())
         return row
 
     def _on_step(self) -> bool:
+        self.count_finished(self.locals["dones"])
         if self.episodes() >= self.next_eval:
             self.evaluate()
             self.next_eval += self.eval_every
@@ -164,10 +170,19 @@ def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: 
         "drop_rate": args.drop_rate,
         "unseen": args.unseen,
         "status": status,
-        "final_metric": final_metric(cb.evaluations),
-        "final_metric_team": final_metric(cb.evaluations, "team_mean"),
-        "final_metric_deterministic": final_metric(cb.evaluations, "deterministic_mean"),
-        "final_metric_note": "mean of the last ten evaluations (the paper's protocol)",
+        "final_metric": cb.final_metric(),
+        "final_metric_team": cb.final_metric("team_mean"),
+        "final_metric_deterministic": cb.final_metric("deterministic_mean"),
+        "final_metric_note": (
+            FOOTBALL_FINAL_METRIC
+            if is_football(args.task)
+            else "mean of the last ten evaluations (the paper's protocol)"
+        ),
+        **(
+            {"final_metric_last_ten": final_metric(cb.evaluations)}
+            if is_football(args.task)
+            else {}
+        ),
         "eval_policy": EVAL_POLICY,
         "reward_convention": (
             FOOTBALL_REWARD_CONVENTION if is_football(args.task) else REWARD_CONVENTION
@@ -309,6 +324,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--evaluations", type=int, default=d.evaluations, help="evaluations per run")
     p.add_argument("--eval-episodes", type=int, default=d.eval_episodes)
+    p.add_argument(
+        "--eval-every-episodes",
+        type=int,
+        default=d.eval_every_episodes,
+        help="evaluate every this many training episodes (0: --evaluations spread evenly)",
+    )
     p.add_argument("--checkpoints", type=int, default=d.checkpoints)
     p.add_argument(
         "--max-minutes", type=float, default=d.max_minutes, help="wall-time cap (0: none)"
@@ -365,6 +386,7 @@ def args_from_cli(argv: list[str] | None = None) -> tuple[TrainArgs, bool]:
         unseen=ns.unseen,
         evaluations=ns.evaluations,
         eval_episodes=ns.eval_episodes,
+        eval_every_episodes=ns.eval_every_episodes,
         checkpoints=ns.checkpoints,
         max_minutes=ns.max_minutes,
         progress=not ns.no_progress,

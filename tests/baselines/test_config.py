@@ -59,3 +59,13 @@ def test_tables_are_derived_from_one_source() -> None:
 def test_the_drop_rate_is_checked_by_the_one_function(rate: object, error: type) -> None:
     with pytest.raises(error, match=r"^--drop-rate must be a float in \[0, 1\)"):
         check_args(TrainArgs(drop_rate=rate))
+
+
+def test_eval_every_episodes_overrides_the_spread_evaluations() -> None:
+    spread = TrainArgs(timesteps=30_000, evaluations=5)
+    assert spread.eval_every() == 96  # 13 rollouts of 2,400: 416 episodes, 5 evaluations: 3 x 32
+    assert TrainArgs(timesteps=30_000, evaluations=5, eval_every_episodes=100).eval_every() == 100
+    parsed = build_parser().parse_args(["--eval-every-episodes", "100"])
+    assert parsed.eval_every_episodes == 100
+    with pytest.raises(ValueError, match=r"^--eval-every-episodes must be >= 0 .*got -1"):
+        check_args(TrainArgs(eval_every_episodes=-1))

@@ -13,7 +13,13 @@ from baselines_testing import TINY_PPO
 
 from baselines.config import EPISODE_STEPS
 from baselines.envs import make_vmpe_vec_env
-from baselines.evaluation import evaluate_policy, random_act, sampling_seed, team_returns
+from baselines.evaluation import (
+    evaluate_policy,
+    final_metric,
+    random_act,
+    sampling_seed,
+    team_returns,
+)
 from baselines.policies import make_model
 
 
@@ -105,3 +111,10 @@ class _UnevenEpisodes:
 def test_team_returns_count_each_arenas_first_episode() -> None:
     team = team_returns(lambda obs: np.zeros(len(obs)), _UnevenEpisodes(), 2, seed=0)
     assert team.tolist() == [2.0, 4.0, 3.0]
+
+
+def test_final_metric_is_the_last_ten_mean_or_the_best_evaluation() -> None:
+    rows = [{"mean": float(m)} for m in (5, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 0)]
+    assert final_metric(rows) == np.mean([2, 3, 4, 5, 6, 7, 8, 9, 10, 0])  # the VMPE protocol
+    assert final_metric(rows, best=True) == 10.0  # GFootball's: the best policy's average
+    assert np.isnan(final_metric([], best=True))
