@@ -33,6 +33,7 @@ from baselines.config import (
     check_tracklet_options,
     is_football,
 )
+from baselines.evaluation import EpisodeArenas
 from baselines.representations import PixelsVecEnv, SegmentationVecEnv, StateVecEnv, TrackletVecEnv
 from wrappers import ColorDetector, Tracker
 from wrappers.base import ObservationWrapperBase
@@ -59,6 +60,16 @@ def make_task_vec_env(task: str, num_arenas: int, **kwargs: Any) -> VecEnv:
     task, and ``seed``)."""
     if is_football(task):
         return make_football_vec_env(task, num_arenas, **kwargs)
+    return make_vmpe_vec_env(task, num_arenas, **kwargs)
+
+
+def make_eval_env(task: str, num_arenas: int, **kwargs: Any) -> VecEnv | EpisodeArenas:
+    """The evaluation arenas of any CLI task (``kwargs`` as :func:`make_task_vec_env`'s, no
+    ``seed``): a vmpe vector env (its episodes all have the task's length), or GFootball's
+    arenas as :class:`baselines.evaluation.EpisodeArenas`, each stepped only while its episode
+    runs (an episode lasts from a few steps to the scenario's 400)."""
+    if is_football(task):
+        return EpisodeArenas(functools.partial(make_football_env, task, **kwargs), num_arenas)
     return make_vmpe_vec_env(task, num_arenas, **kwargs)
 
 

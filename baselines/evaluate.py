@@ -33,7 +33,7 @@ from baselines.config import (
     is_football,
     paper_factor,
 )
-from baselines.envs import make_football_env, make_task_vec_env
+from baselines.envs import make_eval_env, make_football_env, make_task_vec_env
 from baselines.evaluation import evaluate_policy, model_act, random_act, summarize, team_returns
 from baselines.gif import record_gif, record_parallel_gif
 from baselines.train import EVAL_SEED
@@ -86,7 +86,7 @@ def evaluate(
     changes = {k: v for k, v in (("task", task), ("agents", agents)) if v is not None}
     args = dataclasses.replace(args, **changes)
     check_args(args)
-    venv = make_task_vec_env(num_arenas=episodes, **args.env_kwargs())
+    venv = make_eval_env(num_arenas=episodes, **args.env_kwargs())
     check_spaces(model, venv, path)
     factor = paper_factor(args.task, args.agents)
     stats = evaluate_policy(model, venv, args.agents, seed, factor)

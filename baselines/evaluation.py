@@ -41,14 +41,64 @@ def paper_reward(team_return: np.ndarray | float, n_agents: int) -> np.ndarray |
     return team_return * n_agents
 
 
-def team_returns(act: ActFn, venv: VecEnv, n_agents: int, seed: int) -> np.ndarray:
+class EpisodeArenas:
+    """Evaluation arenas as separate PettingZoo ParallelEnvs (GFootball's): one episode each,
+    stepped only while it runs, so an evaluation costs the sum of its episodes' lengths, not
+    the longest one's times the arenas (a vector env steps every arena together).
+
+    Has a vector env's ``num_envs`` (slots: arenas x agents), ``observation_space``,
+    ``action_space`` and ``close()``; :func:`team_returns` plays it.
+    """
+
+    def __init__(self, make_env: Callable[[], Any], num_arenas: int) -> None:
+        self.envs = [make_env() for _ in range(num_arenas)]
+        self.agents = list(self.envs[0].possible_agents)
+        self.num_envs = num_arenas * len(self.agents)
+        self.observation_space = self.envs[0].observation_space(self.agents[0])
+        self.action_space = self.envs[0].action_space(self.agents[0])
+
+    def close(self) -> None:
+        """Close every arena."""
+        for env in self.envs:
+            env.close()
+
+
+def _stack(observations: list[Any]) -> Any:
+    if isinstance(observations[0], dict):
+        return {k: np.stack([o[k] for o in observations]) for k in observations[0]}
+    return np.stack(observations)
+
+
+def _arena_returns(act: ActFn, arenas: EpisodeArenas, seed: int) -> np.ndarray:
+    agents = arenas.agents
+    obs = [env.reset(seed=seed + j)[0] for j, env in enumerate(arenas.envs)]
+    total = np.zeros(len(arenas.envs))
+    live = list(range(len(arenas.envs)))
+    while live:
+        actions = act(_stack([obs[j][a] for j in live for a in agents]))
+        still = []
+        for i, j in enumerate(live):
+            chosen = actions[i * len(agents) : (i + 1) * len(agents)]
+            step = arenas.envs[j].step(dict(zip(agents, chosen, strict=True)))
+            obs[j], rewards, terminations, truncations, _ = step
+            total[j] += rewards[agents[0]]
+            if not (any(terminations.values()) or any(truncations.values())):
+                still.append(j)
+        live = still
+    return total
+
+
+def team_returns(act: ActFn, venv: VecEnv | EpisodeArenas, n_agents: int, seed: int) -> np.ndarray:
     """One episode per arena of ``venv``: the team return of each, shape ``(arenas,)``.
 
-    ``venv`` is seeded with ``seed`` (arena ``j`` gets ``seed + j``) and reset, then stepped
-    until every arena has ended its first episode (vmpe's arenas all end together; GFootball's
-    end when the engine says, and an arena that has ended is stepped on but no longer counted);
-    the team reward is read from each arena's first slot.
+    Arena ``j`` is seeded ``seed + j``. A vector env is reset, then stepped until every arena
+    has ended its first episode (vmpe's arenas all end together; an arena that has ended is
+    stepped on but no longer counted); the team reward is read from each arena's first slot.
+    :class:`EpisodeArenas` step only the arenas whose episode runs (``act`` then gets the live
+    arenas' slots).
     """
+    if isinstance(venv, EpisodeArenas):
+        return _arena_returns(act, venv, seed)
     venv.seed(seed)
     obs = venv.reset()
     total = np.zeros(venv.num_envs // n_agents)

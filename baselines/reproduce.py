@@ -50,7 +50,7 @@ from baselines.config import (
     paper_factor,
     to_dict,
 )
-from baselines.envs import make_task_vec_env, make_vmpe_vec_env
+from baselines.envs import make_eval_env, make_vmpe_vec_env
 from baselines.evaluation import paper_reward, random_act, team_returns
 from baselines.report import (
     Reference,
@@ -171,11 +171,11 @@ TIERS: dict[str, Tier] = {
         "football",
         cells=(("football_3v1", 3), ("football_pass_shoot", 2)),
         seeds=(0, 1, 2),
-        # To be sized: a first guess, not measured against learning yet (issue 17 measured
-        # 100k steps in 10-20 min per core on the SMM image; docs/football.md).
-        timesteps=1_000_000,
-        evaluations=40,
+        # About 5 h with --jobs 2 on the 2-core machine (docs/football.md, "The football tier").
+        timesteps=240_000,
+        evaluations=8,  # about that many at 100 episodes apart; sets the checkpoints' spacing
         eval_episodes=20,
+        eval_every_episodes=100,
         dropout_cells=(),
         references=False,
         pairs=(("tracklets", "gcn"), ("pixels", "cnn")),
@@ -184,8 +184,9 @@ TIERS: dict[str, Tier] = {
 """The tiers: ``smoke`` (seconds), ``cpu`` (the N = 3 columns at 300k agent-steps), ``paper``
 (all six columns of Table I and the three rows of Table II at 1M agent-steps, 3 seeds),
 ``large`` (a cluster), ``football`` (GFootball, the paper's Table III: 3 vs 1 with keeper N = 3
-and pass and shoot with keeper N = 2, Tracklets+GCN vs None+CNN, 3 seeds; its budget is still to
-be sized; needs gfootball, ``bash scripts/setup_football.sh``)."""
+and pass and shoot with keeper N = 2, Tracklets+GCN vs None+CNN, 3 seeds, 240k agent-steps per
+run, 20 evaluation episodes every 100 training episodes; needs gfootball,
+``bash scripts/setup_football.sh``)."""
 
 
 def plan(tier: Tier, out: Path) -> list[TrainArgs]:
@@ -379,7 +380,7 @@ def random_reference(
         # Random actions ignore what they see: the state vectors skip the rendering (GFootball
         # has none: its pixels; its paper reward is the score difference, factor 1).
         if is_football(task):
-            venv = make_task_vec_env(task, tier.eval_episodes, representation="pixels", N=n)
+            venv = make_eval_env(task, tier.eval_episodes, representation="pixels", N=n)
         else:
             venv = make_vmpe_vec_env(task, tier.eval_episodes, representation="state", N=n)
         factor = paper_factor(task, n)
@@ -499,7 +500,7 @@ def write_report(
         f"machine and wall time are in its record, runs/NAME/results.json)",
     ]
     body = (
-        _football_body(tier, results, reference)
+        _football_body(tier, results, reference, first)
         if tier.football
         else _vmpe_body(tier, results, reference, first)
     )
@@ -582,7 +583,9 @@ def _vmpe_body(
     ]
 
 
-def _football_body(tier: Tier, results: list[dict[str, Any]], reference: Reference) -> list[str]:
+def _football_body(
+    tier: Tier, results: list[dict[str, Any]], reference: Reference, first: dict[str, Any]
+) -> list[str]:
     """The report below its head for a GFootball tier: the Table III layout, checks, curves."""
     return [
         f"- budget: {tier.budget_text()}, seeds {list(tier.seeds)}; {tier.eval_episodes} "
@@ -591,6 +594,7 @@ def _football_body(tier: Tier, results: list[dict[str, Any]], reference: Referen
         "absolute metric); ± = std over seeds",
         "- evaluation: actions sampled from the policy; the same episodes with the most likely "
         "actions are in the last table",
+        f"- reward: {first.get('reward_convention', '')}",
         "- images: the CNN and the detector see the super mini-map drawn as an RGB image "
         "(docs/football.md); the paper's CNN saw rendered frames, and its detector was a YOLOv3",
         "- PPO: one set of hyperparameters for both representations, vmpe's: "

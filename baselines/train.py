@@ -50,8 +50,8 @@ from baselines.config import (
     is_football,
     to_dict,
 )
-from baselines.envs import make_task_vec_env
-from baselines.evaluation import final_metric
+from baselines.envs import make_eval_env, make_task_vec_env
+from baselines.evaluation import EpisodeArenas, final_metric
 from baselines.policies import make_model
 from baselines.protocol import EVAL_SEED as EVAL_SEED  # where the CLIs import it from
 from baselines.protocol import ProtocolBook
@@ -88,7 +88,7 @@ class ProtocolCallback(ProtocolBook, BaseCallback):
 
     Args:
         args: the run's arguments.
-        eval_env: a vector env with ``args.eval_episodes`` arenas.
+        eval_env: the ``args.eval_episodes`` evaluation arenas (``baselines.envs.make_eval_env``).
         run_dir: where results and checkpoints go.
         normalizer: the training env's reward normaliser (saved with checkpoints).
         state: the protocol's state to continue (``--resume``), else ``None``.
@@ -97,7 +97,7 @@ class ProtocolCallback(ProtocolBook, BaseCallback):
     def __init__(
         self,
         args: TrainArgs,
-        eval_env: VecEnv,
+        eval_env: VecEnv | EpisodeArenas,
         run_dir: Path,
         normalizer: VecNormalize | None,
         state: dict[str, Any] | None = None,
@@ -254,7 +254,7 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
     elif args.ppo.normalize_reward:
         normalizer = VecNormalize(base, norm_obs=False, norm_reward=True, gamma=args.ppo.gamma)
     venv: VecEnv = normalizer if normalizer is not None else base
-    eval_env = make_task_vec_env(num_arenas=args.eval_episodes, **env_kwargs)
+    eval_env = make_eval_env(num_arenas=args.eval_episodes, **env_kwargs)
 
     state = None
     if folder is not None:
