@@ -429,24 +429,51 @@ def estimate_hours(runs: list[TrainArgs], rates: dict[str, float]) -> list[float
     return hours
 
 
+def from_records(args: TrainArgs, records: list[dict[str, Any] | None]) -> float:
+    """A run's estimated wall time in hours from the finished ``records`` of its baseline, task
+    and team size (their wall time per agent-step, evaluations included): the estimate where no
+    rate was measured (GFootball's); ``nan`` where none has finished."""
+    same = [
+        r["wall_time_s"] / r["agent_steps"]
+        for r in records
+        if r is not None
+        and (r["baseline"], r["task"], r["agents"]) == (args.baseline, args.task, args.agents)
+    ]
+    return float(np.mean(same)) * args.total_timesteps() / 3600 if same else float("nan")
+
+
 def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float:
-    """Print every run of ``tier`` with its estimated wall time; return the total in hours."""
+    """Print every run of ``tier`` with its estimated wall time, or its record's where it has
+    finished in ``out``; return the estimate of the runs still to train, in hours."""
     runs = plan(tier, out)
     rates = json.loads(RATES.read_text())["rates"] if RATES.exists() else {}
     hours = estimate_hours(runs, rates)
-    print(f"{tier.name} tier: {len(runs)} runs, {jobs} at a time (rates: {RATES})", file=log)
-    for args, h in zip(runs, hours, strict=True):
+    done = [finished(args) for args in runs]
+    hours = [
+        from_records(args, done) if np.isnan(h) else h for args, h in zip(runs, hours, strict=True)
+    ]
+    todo = sum(d is None for d in done)
+    print(
+        f"{tier.name} tier: {len(runs)} runs, {len(runs) - todo} finished in {out}, {todo} to "
+        f"train, {jobs} at a time (rates: {RATES})",
+        file=log,
+    )
+    for args, h, record in zip(runs, hours, done, strict=True):
         name = Path(args.out).name
-        cost = "no measured rate" if np.isnan(h) else f"~{h * 60:.0f} min"
+        if record is not None:
+            cost = f"finished ({record['wall_time_s'] / 60:.0f} min)"
+        else:
+            cost = "no measured rate, no finished run" if np.isnan(h) else f"~{h * 60:.0f} min"
         print(f"  {name}: {args.total_timesteps():,} agent-steps, {cost}", file=log)
-    serial = float(np.nansum(hours))
-    missing = int(np.isnan(hours).sum())
+    left = np.array([h for h, record in zip(hours, done, strict=True) if record is None])
+    serial = float(np.nansum(left))
+    missing = int(np.isnan(left).sum())
     # Parallel runs share the cores: at best they gain min(jobs, cores) over one at a time.
     shared = serial / min(jobs, available_cores())
     print(
-        f"estimated wall time: {serial:.1f} h one run at a time; with --jobs {jobs}, about "
-        f"{shared:.1f} h if the runs share the cores perfectly (evaluation is counted at the "
-        f"training rate: an overestimate)"
+        f"estimated wall time of the {todo} runs to train: {serial:.1f} h one run at a time; "
+        f"with --jobs {jobs}, about {shared:.1f} h if the runs share the cores perfectly "
+        f"(evaluation is counted at the training rate: an overestimate)"
         + (f" ({missing} runs without a measured rate left out)" if missing else ""),
         file=log,
     )

@@ -165,3 +165,15 @@ def test_plan_estimates_every_run_of_the_paper_tier(tmp_path: Path) -> None:
     assert "left out" not in lines[-1]  # every representation and team size was measured
     assert 0 < hours < float("inf")
     assert all(line.strip().endswith(" min") for line in lines[1:-1])
+    # A finished run shows its record's wall time and leaves the estimate.
+    from baselines.config import to_dict
+
+    first = plan(TIERS["paper"], tmp_path)[0]
+    Path(first.out).mkdir(parents=True)
+    record = {"config": to_dict(first), "status": "done", "wall_time_s": 600.0}
+    (Path(first.out) / "results.json").write_text(json.dumps(record))
+    log = io.StringIO()
+    left = print_plan(TIERS["paper"], tmp_path, jobs=1, log=log)
+    lines = log.getvalue().splitlines()
+    assert "153 runs, 1 finished" in lines[0] and lines[1].endswith("finished (10 min)")
+    assert 0 < left < hours and "of the 152 runs to train" in lines[-1]
