@@ -10,10 +10,12 @@ import numpy as np
 import pytest
 import torch
 from baselines_testing import TINY_PPO
+from gymnasium import spaces
 
 from baselines.config import EPISODE_STEPS
 from baselines.envs import make_vmpe_vec_env
 from baselines.evaluation import (
+    EpisodeArenas,
     evaluate_policy,
     final_metric,
     random_act,
@@ -21,6 +23,7 @@ from baselines.evaluation import (
     team_returns,
 )
 from baselines.policies import make_model
+from vmpe import cooperative_navigation_v1
 
 
 def test_records_hold_both_evaluations(trained_run: Path) -> None:
@@ -118,3 +121,49 @@ def test_final_metric_is_the_last_ten_mean_or_the_best_evaluation() -> None:
     assert final_metric(rows) == np.mean([2, 3, 4, 5, 6, 7, 8, 9, 10, 0])  # the VMPE protocol
     assert final_metric(rows, best=True) == 10.0  # GFootball's: the best policy's average
     assert np.isnan(final_metric([], best=True))
+
+
+class _UnevenParallelEnv:
+    """A ParallelEnv-shaped double: its episode lasts ``length`` steps, reward 1 per step."""
+
+    def __init__(self, length: int) -> None:
+        self.possible_agents = ["a", "b"]
+        self.length, self.steps = length, 0
+
+    def observation_space(self, agent: str) -> spaces.Box:
+        return spaces.Box(0, 1, (1,))
+
+    def action_space(self, agent: str) -> spaces.Discrete:
+        return spaces.Discrete(2)
+
+    def reset(self, seed: int | None = None) -> tuple[dict, dict]:
+        self.t = 0
+        return {a: np.zeros(1) for a in self.possible_agents}, {}
+
+    def step(self, actions: dict) -> tuple:
+        self.t, self.steps = self.t + 1, self.steps + 1
+        end = dict.fromkeys(self.possible_agents, self.t >= self.length)
+        obs = {a: np.zeros(1) for a in self.possible_agents}
+        return obs, dict.fromkeys(self.possible_agents, 1.0), end, end, {}
+
+    def close(self) -> None:
+        pass
+
+
+def test_episode_arenas_step_each_episode_only_while_it_runs() -> None:
+    lengths = iter([2, 5, 3])
+    arenas = EpisodeArenas(lambda: _UnevenParallelEnv(next(lengths)), 3)
+    assert arenas.num_envs == 6 and arenas.action_space == spaces.Discrete(2)
+    slots = []
+    team = team_returns(lambda obs: slots.append(len(obs)) or np.zeros(len(obs)), arenas, 2, 0)
+    assert team.tolist() == [2.0, 5.0, 3.0]
+    assert [env.steps for env in arenas.envs] == [2, 5, 3]  # no step after an episode's end
+    assert slots == [6, 6, 4, 2, 2]  # the policy sees the live arenas' slots only
+
+
+def test_episode_arenas_match_the_vector_env_on_fixed_length_episodes() -> None:
+    venv = make_vmpe_vec_env("navigation", 3, representation="state", N=3)
+    arenas = EpisodeArenas(lambda: cooperative_navigation_v1.parallel_env(N=3), 3)
+    vector = team_returns(random_act(9, 5, seed=1), venv, 3, seed=50)
+    separate = team_returns(random_act(9, 5, seed=1), arenas, 3, seed=50)
+    np.testing.assert_allclose(separate, vector, rtol=1e-5)
