@@ -750,8 +750,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         check_engine(**engine)
         for task, n in tier.cells:
-            if is_football(task):
-                check_football(task, n)  # gfootball present (its set-up script named if not)
+            # gfootball present (its set-up script named if not); a report from the committed
+            # records (random_policy.json included) needs no engine.
+            if is_football(task) and not ns.report_only:
+                check_football(task, n)
         if ns.engine == "rllib":
             from baselines.rllib_engine import require_rllib
 
