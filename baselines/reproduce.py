@@ -64,6 +64,9 @@ from baselines.report import (
 )
 from baselines.results import read_json, versions, write_json
 
+RANDOM_REPEATS = 10
+"""Evaluations of the random policy per seed (like the final metric's ten evaluations)."""
+
 
 @dataclass(frozen=True)
 class Tier:
@@ -90,6 +93,8 @@ class Tier:
             of ``baselines.config.BASELINES``).
         eval_every_episodes: evaluate every this many training episodes instead of spreading
             ``evaluations`` over the budget (``TrainArgs.eval_every_episodes``; 0: spread).
+        random_repeats: evaluations of the random policy per seed for the report's random row
+            (default :data:`RANDOM_REPEATS`, like the final metric's ten evaluations).
     """
 
     name: str
@@ -106,6 +111,7 @@ class Tier:
     task_timesteps: dict[str, int] = field(default_factory=dict)
     pairs: tuple[tuple[str, str], ...] | None = None
     eval_every_episodes: int = 0
+    random_repeats: int = RANDOM_REPEATS
 
     @property
     def football(self) -> bool:
@@ -176,6 +182,8 @@ TIERS: dict[str, Tier] = {
         evaluations=8,  # about that many at 100 episodes apart; sets the checkpoints' spacing
         eval_episodes=20,
         eval_every_episodes=100,
+        # An evaluation of random actions costs 30 to 50 s here (long episodes): 3 per seed.
+        random_repeats=3,
         dropout_cells=(),
         references=False,
         pairs=(("tracklets", "gcn"), ("pixels", "cnn")),
@@ -331,10 +339,6 @@ def reproduce(
     return summary
 
 
-RANDOM_REPEATS = 10
-"""Evaluations of the random policy per seed (like the final metric's ten evaluations)."""
-
-
 def random_reference_record(tier: Tier, out: Path) -> dict[tuple[str, int], tuple[float, float]]:
     """The random policy on each Table I cell of ``tier``, read from ``out/random_policy.json``
     where it was measured with the same seeds and episodes, else measured now and added there
@@ -344,7 +348,7 @@ def random_reference_record(tier: Tier, out: Path) -> dict[tuple[str, int], tupl
     protocol = {
         "seeds": list(tier.seeds),
         "eval_episodes": tier.eval_episodes,
-        "repeats": RANDOM_REPEATS,
+        "repeats": tier.random_repeats,
     }
     missing = [
         (task, n)
@@ -352,7 +356,9 @@ def random_reference_record(tier: Tier, out: Path) -> dict[tuple[str, int], tupl
         if {k: record.get(f"{task} N={n}", {}).get(k) for k in protocol} != protocol
     ]
     if missing:
-        measured = random_reference(dataclasses.replace(tier, cells=tuple(missing)))
+        measured = random_reference(
+            dataclasses.replace(tier, cells=tuple(missing)), tier.random_repeats
+        )
         commit = versions()["commit"]
         for (task, n), (mean, std) in measured.items():
             record[f"{task} N={n}"] = {"mean": mean, "std": std, **protocol, "commit": commit}
@@ -587,7 +593,7 @@ def _vmpe_body(
         table1(results, reference),
         "",
         "The random-policy row: uniformly random actions on the same evaluation episodes "
-        f"({RANDOM_REPEATS} repeats per seed, like the final metric's ten evaluations).",
+        f"({tier.random_repeats} repeats per seed, like the final metric's ten evaluations).",
         "",
         "## Table II layout: Tracklets+GCN vs detection drop rate, ours / paper",
         "",
@@ -632,7 +638,7 @@ def _football_body(
         table3(results, reference),
         "",
         "The random-policy row: uniformly random actions on the same evaluation episodes "
-        f"({RANDOM_REPEATS} repeats per seed): one mean, not the best of many evaluations.",
+        f"({tier.random_repeats} repeats per seed): one mean, not the best of many evaluations.",
         "",
         "## The mean of the last ten evaluations (vmpe's final metric), ours / paper's best",
         "",
