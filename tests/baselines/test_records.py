@@ -102,3 +102,13 @@ def test_the_readme_shows_the_paper_studys_table_as_rebuilt() -> None:
     assert table in (REPO / "README.md").read_text(), (
         "README's Results table differs from docs/results/paper/results.md: copy it over"
     )
+
+
+def test_the_readme_shows_the_football_studys_table_as_rebuilt() -> None:
+    results = (REPO / "docs" / "results" / "football" / "results.md").read_text()
+    heading = "## Table III layout: the best evaluation's score difference, ours / paper"
+    table = table_block(results, heading)
+    assert table.count("\n") >= 3
+    assert table in (REPO / "README.md").read_text(), (
+        "README's GFootball table differs from docs/results/football/results.md: copy it over"
+    )
