@@ -14,6 +14,9 @@ untracked driver and the new records), with only ``ORDER`` changed:
   Tracklets+MLP each); then, as ``run_driver_push.py``, push N = 3 and N = 6 at 3M (State+MLP,
   then Tracklets+GCN).
 - ``99a15f3``: navigation N = 3, None+CNN then Segmentation+CNN.
+- ``37d77f3``: push N = 3, Tracklets+GCN (seeds 1, 2) then Tracklets+MLP, with ``jobs=2`` (two
+  runs at a time, one torch thread each) and the loop under ``if __name__ == "__main__":``
+  (the spawned workers import this file).
 """
 
 import dataclasses
