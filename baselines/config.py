@@ -198,6 +198,10 @@ class TrainArgs:
         threads: torch threads for the PPO updates (0: every core); rollouts always use one,
             since the env work is single-threaded. How a run is executed, not what it is:
             neither this nor ``device`` is part of :meth:`identity`.
+        env_workers: processes that step the training arenas during rollouts, each a block of
+            them (``baselines.workers.ShardedVecEnv``; 0: one per core, at most one per arena;
+            1: in this process): the same run, bit for bit, with the env work spread over the
+            cores. Not part of :meth:`identity`.
         ppo: the shared hyperparameters.
         engine: ``sb3`` or ``rllib`` (see :data:`ENGINES`); part of :meth:`identity`, since the
             engines' runs differ (records from before the field existed are ``sb3``).
@@ -224,6 +228,7 @@ class TrainArgs:
     progress: bool = True
     device: str = "auto"
     threads: int = 0
+    env_workers: int = 0
     ppo: PPOConfig = field(default_factory=PPOConfig)
     engine: str = "sb3"
     address: str = ""
@@ -259,6 +264,11 @@ class TrainArgs:
         rounds = max(1, round(episodes / arenas / max(1, self.evaluations)))
         return rounds * arenas
 
+    def workers(self) -> int:
+        """The training env's worker processes: ``env_workers``, or (0) one per core this
+        process may use, at most one per arena."""
+        return self.env_workers or min(available_cores(), self.ppo.num_arenas)
+
     def env_kwargs(self) -> dict[str, Any]:
         """The arguments of ``baselines.envs.make_vmpe_vec_env`` that this run fixes (all but
         ``num_arenas`` and ``seed``)."""
@@ -275,7 +285,7 @@ class TrainArgs:
     def identity(self) -> dict[str, Any]:
         """What defines the experiment (a resumed run must match it; the budget may grow)."""
         d = to_dict(self)
-        execution = ("device", "threads", "address", "num_env_runners")
+        execution = ("device", "threads", "env_workers", "address", "num_env_runners")
         for key in ("timesteps", "out", "progress", "max_minutes", *execution):
             d.pop(key)
         return d
@@ -320,6 +330,16 @@ def check_args(args: TrainArgs) -> None:
     check_engine(args.engine, args.address, args.num_env_runners)
     if args.threads < 0:
         raise ValueError(f"--threads must be >= 0 (0: every core), got {args.threads}")
+    if not 0 <= args.env_workers <= args.ppo.num_arenas:
+        raise ValueError(
+            f"--env-workers must be in 0..{args.ppo.num_arenas} (0: one per core; at most one per "
+            f"training arena), got {args.env_workers}"
+        )
+    if args.env_workers > 1 and args.engine != "sb3":
+        raise ValueError(
+            f"--env-workers {args.env_workers} is for --engine sb3; RLlib spreads sampling with "
+            f"--num-env-runners"
+        )
     if args.agents < 1:
         raise ValueError(f"--agents must be >= 1, got {args.agents}")
     if args.task == "prey_predator" and args.agents % 3:

@@ -35,6 +35,7 @@ from baselines.config import (
 )
 from baselines.evaluation import EpisodeArenas
 from baselines.representations import PixelsVecEnv, SegmentationVecEnv, StateVecEnv, TrackletVecEnv
+from baselines.workers import ShardedVecEnv, check_workers
 from wrappers import ColorDetector, Tracker
 from wrappers.base import ObservationWrapperBase
 from wrappers.ego import EgoFn, EgoResolver
@@ -54,13 +55,23 @@ def task_module_name(task: str) -> str:
     raise ValueError(f"unknown task {task!r}; allowed: {VMPE_TASKS}")
 
 
-def make_task_vec_env(task: str, num_arenas: int, **kwargs: Any) -> VecEnv:
+def make_task_vec_env(
+    task: str, num_arenas: int, *, seed: int | None = None, workers: int = 1, **kwargs: Any
+) -> VecEnv:
     """Any CLI task as a VecEnv: :func:`make_vmpe_vec_env` for vmpe's (unchanged), else
-    :func:`make_football_vec_env`; ``kwargs`` are theirs (``TrainArgs.env_kwargs()`` less the
-    task, and ``seed``)."""
-    if is_football(task):
-        return make_football_vec_env(task, num_arenas, **kwargs)
-    return make_vmpe_vec_env(task, num_arenas, **kwargs)
+    :func:`make_football_vec_env`; ``seed`` and ``kwargs`` are theirs
+    (``TrainArgs.env_kwargs()`` less the task).
+
+    ``workers > 1`` steps the arenas in that many processes, each a block of them
+    (``baselines.workers.ShardedVecEnv``): the same observations, rewards and dones as one
+    process, bit for bit."""
+    make = make_football_vec_env if is_football(task) else make_vmpe_vec_env
+    if check_workers("make_task_vec_env", workers, num_arenas) == 1:
+        return make(task, num_arenas, seed=seed, **kwargs)
+    venv = ShardedVecEnv(functools.partial(make, task, **kwargs), num_arenas, workers)
+    if seed is not None:
+        venv.seed(seed)
+    return venv
 
 
 def make_eval_env(task: str, num_arenas: int, **kwargs: Any) -> VecEnv | EpisodeArenas:

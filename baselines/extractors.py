@@ -33,7 +33,6 @@ from baselines.networks import (
     TrackletGCN,
     TrackletMLP,
     VectorMLP,
-    complete_adjacency,
 )
 
 __all__ = [
@@ -42,7 +41,6 @@ __all__ = [
     "SmallCNN",
     "TrackletMLPExtractor",
     "VectorMLPExtractor",
-    "complete_adjacency",
 ]
 
 
@@ -76,7 +74,7 @@ class GCNExtractor(_CoreExtractor):
     Policy and value share this extractor (SB3's default ``share_features_extractor=True``);
     their heads are separate MLPs (``net_arch=dict(pi=[...], vf=[...])``). The output is
     invariant to any permutation of the nodes; padding nodes (``mask == 0``) are cut out of the
-    adjacency and of the pooling; an observation with no real node gives zero features.
+    graph and of the pooling; an observation with no real node gives zero features.
 
     Args:
         observation_space: ``Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,)))``.

@@ -56,6 +56,12 @@ class GCNLayer(nn.Module):
     own term is ``P W_self``); padding nodes have no edges, so they never reach a real node.
     The divisor is the constant number of node slots ``K + 1``, as in the paper.
 
+    On a real node ``i``, ``(A P)_i = S - P_i`` with ``S`` the sum of the real nodes, so the
+    layer computes ``relu((P (W_self - W_other) + S W_other) / (K + 1))``: the same function as
+    the adjacency product in one node-wise matrix product instead of two (about 1.5x faster
+    forward and backward, docs/benchmarks.md). Padding nodes' outputs are not used: they are
+    left out of the next layer's ``S`` and of the pooling.
+
     Args:
         in_features: node feature size of the input.
         out_features: node feature size of the output.
@@ -66,19 +72,14 @@ class GCNLayer(nn.Module):
         self.w_other = nn.Linear(in_features, out_features, bias=False)
         self.w_self = nn.Linear(in_features, out_features, bias=True)
 
-    def forward(self, nodes: torch.Tensor, adjacency: torch.Tensor) -> torch.Tensor:
-        """``nodes`` ``(B, K + 1, F_in)`` and ``adjacency`` ``(B, K + 1, K + 1)`` to new nodes."""
-        messages = torch.bmm(adjacency, self.w_other(nodes))
-        return torch.relu((messages + self.w_self(nodes)) / nodes.shape[1])
-
-
-def complete_adjacency(mask: torch.Tensor) -> torch.Tensor:
-    """``(B, K + 1, K + 1)`` adjacency of the complete graph over the nodes where ``mask`` is 1.
-
-    ``A[b, i, j] = mask[b, i] * mask[b, j]`` for ``i != j`` and 0 on the diagonal.
-    """
-    eye = torch.eye(mask.shape[1], dtype=mask.dtype, device=mask.device)
-    return mask[:, :, None] * mask[:, None, :] * (1.0 - eye)
+    def forward(self, nodes: torch.Tensor, real: torch.Tensor) -> torch.Tensor:
+        """``nodes`` ``(B, K + 1, F_in)`` and ``real`` ``(B, K + 1, 1)`` (1 on the real nodes, 0
+        on padding) to new nodes ``(B, K + 1, F_out)``."""
+        total = (nodes * real).sum(dim=1)
+        own = nn.functional.linear(
+            nodes, self.w_self.weight - self.w_other.weight, self.w_self.bias
+        )
+        return torch.relu((own + self.w_other(total)[:, None]) / nodes.shape[1])
 
 
 class TrackletGCN(nn.Module):
@@ -86,7 +87,7 @@ class TrackletGCN(nn.Module):
 
     Every layer treats all nodes alike, so the output is invariant to any permutation of the
     nodes (in particular of the non-self nodes); the agent finds itself through the "self" role
-    of its node. Padding nodes (``mask == 0``) are cut out of the adjacency and of the pooling.
+    of its node. Padding nodes (``mask < 0.5``) are cut out of the graph and of the pooling.
     An observation with no real node at all gives zero features.
 
     Args:
@@ -108,12 +109,11 @@ class TrackletGCN(nn.Module):
         self.layers = nn.ModuleList(GCNLayer(a, b) for a, b in itertools.pairwise((size, *hidden)))
 
     def forward(self, observations: dict[str, torch.Tensor]) -> torch.Tensor:
-        mask = observations["mask"]
-        nodes = observations["nodes"] * mask[..., None]
-        adjacency = complete_adjacency(mask)
+        real = observations["mask"][..., None] > 0.5
+        weight = real.to(observations["nodes"].dtype)
+        nodes = observations["nodes"] * weight
         for layer in self.layers:
-            nodes = layer(nodes, adjacency)
-        real = mask[..., None] > 0.5
+            nodes = layer(nodes, weight)
         pooled = nodes.masked_fill(~real, float("-inf")).amax(dim=1)
         return torch.where(real.any(dim=1), pooled, torch.zeros_like(pooled))
 

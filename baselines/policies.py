@@ -23,10 +23,17 @@ def policy_spec(
     """SB3 policy name and ``policy_kwargs`` of an architecture (``cnn``, ``mlp``, ``gcn``).
 
     Policy and value share the extractor and have separate MLP heads
-    (``net_arch=dict(pi=..., vf=...)``), as in the paper. ``mlp`` on a flat ``Box``
+    (``net_arch=dict(pi=..., vf=...)``), as in the paper. Adam (SB3's default, ``eps=1e-5``)
+    takes its multi-tensor step. ``mlp`` on a flat ``Box``
     ``observation_space`` (state vectors) is the same MLP on the vector.
     """
-    heads = {"net_arch": {"pi": list(ppo.pi_layers), "vf": list(ppo.vf_layers)}}
+    heads = {
+        "net_arch": {"pi": list(ppo.pi_layers), "vf": list(ppo.vf_layers)},
+        # SB3's Adam eps (which it sets only when no optimizer_kwargs are given), with the
+        # multi-tensor step: the same updates, bit for bit, as the per-parameter loop torch
+        # picks on the CPU, in less time (figures: docs/benchmarks.md).
+        "optimizer_kwargs": {"eps": 1e-5, "foreach": True},
+    }
     width = ppo.features_dim
     if arch == "cnn":
         extractor: dict[str, Any] = {

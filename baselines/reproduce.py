@@ -295,7 +295,8 @@ def reproduce(
 
     ``report_only``: train nothing. ``only``: train only the runs of these baselines (the
     paper's names, e.g. ``Tracklets+GCN``); the report still shows every finished run. Runs go
-    to ``device``; each of the ``jobs`` parallel runs updates on its share of the cores.
+    to ``device``; each of the ``jobs`` parallel runs updates, and steps its arenas, on its share
+    of the cores.
     ``command`` is the command line the report names (default: the tier's). ``engine``: the
     runs' ``engine``, ``address`` and ``num_env_runners`` (default SB3); RLlib runs go one at a
     time (Ray spreads each run's sampling).
@@ -304,8 +305,15 @@ def reproduce(
     engine = engine or {}
     jobs = 1 if engine.get("engine") == "rllib" else jobs
     threads = max(1, available_cores() // jobs)
+    workers = threads if engine.get("engine", "sb3") == "sb3" else 1
     runs = [
-        dataclasses.replace(args, device=device, threads=threads, **engine)
+        dataclasses.replace(
+            args,
+            device=device,
+            threads=threads,
+            env_workers=min(workers, args.ppo.num_arenas),
+            **engine,
+        )
         for args in plan(tier, out)
     ]
     records: dict[str, dict[str, Any]] = {}

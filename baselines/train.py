@@ -246,7 +246,9 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
     env_kwargs = args.env_kwargs()
 
     base = VecMonitor(
-        make_task_vec_env(num_arenas=args.ppo.num_arenas, seed=args.seed, **env_kwargs)
+        make_task_vec_env(
+            num_arenas=args.ppo.num_arenas, seed=args.seed, workers=args.workers(), **env_kwargs
+        )
     )
     normalizer: VecNormalize | None = None
     if folder is not None and (folder / "vecnormalize.pkl").exists():
@@ -338,6 +340,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--threads", type=int, default=d.threads, help="torch threads for updates (0: all cores)"
     )
+    p.add_argument(
+        "--env-workers",
+        type=int,
+        default=d.env_workers,
+        help="processes that step the training arenas (0: one per core; the same run, the env "
+        "work spread)",
+    )
     add_engine_arguments(p)
     p.add_argument("--resume", action="store_true", help="continue the run in --out")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -392,6 +401,7 @@ def args_from_cli(argv: list[str] | None = None) -> tuple[TrainArgs, bool]:
         progress=not ns.no_progress,
         device=ns.device,
         threads=ns.threads,
+        env_workers=ns.env_workers,
         ppo=parse_ppo_overrides(ns.ppo),
         engine=ns.engine,
         address=ns.address,

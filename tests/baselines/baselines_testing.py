@@ -25,6 +25,8 @@ TINY_CLI = [
     "minibatches=2",
     "--ppo",
     "n_epochs=1",
+    "--env-workers",
+    "1",
     "--no-progress",
 ]
 
@@ -39,6 +41,7 @@ def tiny_args(out: Path, **changes: object) -> TrainArgs:
         "progress": False,
         "out": str(out),
         "ppo": TINY_PPO,
+        "env_workers": 1,  # in-process: worker start-up would dominate a tiny run
     }
     base.update(changes)
     return TrainArgs(**base)  # type: ignore[arg-type]

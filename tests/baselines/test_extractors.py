@@ -15,7 +15,6 @@ from baselines.extractors import (
     SmallCNN,
     TrackletMLPExtractor,
     VectorMLPExtractor,
-    complete_adjacency,
 )
 
 ROWS, SIZE, BATCH = 7, 40, 5
@@ -71,13 +70,27 @@ def test_tracklet_extractor_rejects_box() -> None:
         GCNExtractor(spaces.Box(0, 1, (7, 40), np.float32))
 
 
-def test_adjacency_is_complete_graph_of_real_nodes() -> None:
-    mask = torch.tensor([[1.0, 1.0, 1.0, 0.0]])
-    a = complete_adjacency(mask)[0]
-    expected = torch.tensor(
-        [[0, 1, 1, 0], [1, 0, 1, 0], [1, 1, 0, 0], [0, 0, 0, 0]], dtype=torch.float32
-    )
-    assert torch.equal(a, expected)
+def paper_gcn(ext: GCNExtractor, obs: dict) -> torch.Tensor:
+    """The paper's GCN written out with the dense adjacency of the complete graph over the real
+    nodes: ``relu((A P W_other + P W_self) / (K + 1))`` per layer, then a max over real nodes."""
+    mask = obs["mask"]
+    eye = torch.eye(mask.shape[1], dtype=mask.dtype)
+    adjacency = mask[:, :, None] * mask[:, None, :] * (1.0 - eye)
+    nodes = obs["nodes"] * mask[..., None]
+    for layer in ext.core.layers:
+        messages = adjacency @ (nodes @ layer.w_other.weight.T)
+        own = nodes @ layer.w_self.weight.T + layer.w_self.bias
+        nodes = torch.relu((messages + own) / mask.shape[1])
+    return nodes.masked_fill(mask[..., None] == 0, float("-inf")).amax(dim=1)
+
+
+def test_gcn_is_the_paper_formula_with_a_dense_adjacency() -> None:
+    torch.manual_seed(0)
+    ext = GCNExtractor(tracklet_space(), hidden=(64, 64, 32)).double()
+    gen = torch.Generator().manual_seed(5)
+    for _ in range(10):
+        obs = random_obs(gen)
+        assert torch.allclose(ext(obs), paper_gcn(ext, obs), rtol=1e-12, atol=1e-12)
 
 
 def test_gcn_permutation_invariant_over_non_self_nodes() -> None:
