@@ -5,9 +5,10 @@
 Each measurement is a fresh process that trains with ``baselines.train.run`` (the real loop:
 rollouts, PPO updates, logging, checkpoints) for a fixed number of agent-steps and reports its
 training agent-steps/s (evaluation time excluded, as in ``results.json``) and its peak resident
-memory. Every ``ROOT`` (a checkout; default this one) is measured in turn, round-robin, so an
-A/B of a speed change shares the machine's phases. In the same run, two peers with the same
-rollout shape (8 copies, 100 steps per rollout, 4 minibatches, 4 epochs):
+memory (of the process and its env workers together, sampled every 0.2 s). Every ``ROOT`` (a
+checkout; default this one) is measured in turn, round-robin, so an A/B of a speed change shares
+the machine's phases. In the same run, two peers with the same rollout shape (8 copies, 100
+steps per rollout, 4 minibatches, 4 epochs):
 
 - SB3 + SuperSuit (``pettingzoo_env_to_vec_env_v1`` + ``concat_vec_envs_v1``), SB3's default
   ``MlpPolicy``, on mpe2 ``simple_spread_v4`` vectors (N = 3);
@@ -39,6 +40,49 @@ def peak_rss_mib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
+def tree_rss_mib(pid: int) -> float:
+    """Resident memory of process ``pid`` and all its descendants now (Linux ``/proc``)."""
+    children: dict[int, list[int]] = {}
+    rss: dict[int, int] = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        children.setdefault(int(fields[1]), []).append(int(entry))  # fields[1]: the parent
+        rss[int(entry)] = int(fields[21])  # resident pages
+    total, todo = 0, [pid]
+    while todo:
+        p = todo.pop()
+        total += rss.get(p, 0)
+        todo.extend(children.get(p, []))
+    return total * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+class TreeMemory:
+    """The peak of :func:`tree_rss_mib` of this process, sampled every 0.2 s while running
+    (a run's env workers are its descendants)."""
+
+    def __enter__(self) -> TreeMemory:
+        import threading
+
+        self.peak, self._stop = 0.0, threading.Event()
+        self._thread = threading.Thread(target=self._sample, daemon=True)
+        self._thread.start()
+        return self
+
+    def _sample(self) -> None:
+        while not self._stop.wait(0.2):
+            self.peak = max(self.peak, tree_rss_mib(os.getpid()))
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join()
+
+
 def child_train(repr_: str, arch: str, agents: int, agent_steps: int, out: str) -> dict:
     """One ``baselines.train.run`` at a fixed budget (works on older checkouts too)."""
     from baselines.train import TrainArgs, run
@@ -56,8 +100,9 @@ def child_train(repr_: str, arch: str, agents: int, agent_steps: int, out: str) 
         checkpoints=1,
         progress=False,
     )
-    results = run(args)
-    return {"rate": results["agent_steps_per_s"], "rss_mib": peak_rss_mib()}
+    with TreeMemory() as memory:
+        results = run(args)
+    return {"rate": results["agent_steps_per_s"], "rss_mib": max(peak_rss_mib(), memory.peak)}
 
 
 def child_peer(peer: str, agent_steps: int) -> dict:
