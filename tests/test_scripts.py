@@ -101,6 +101,12 @@ def test_training_benchmark_prints_its_table() -> None:
     assert float(rows[0][1].replace(",", "")) > 0 and float(rows[0][2]) > 0  # rate, RSS
 
 
+def test_gcn_update_benchmark_prints_both_comparisons() -> None:
+    out = run_script("benchmarks/gcn_update.py", "--batch", "32", "--repeats", "1")
+    assert "baselines TrackletGCN:" in out and "multi-tensor:" in out
+    assert out.count("x)") == 2  # the two ratios
+
+
 def test_random_levels_print_every_column_beside_the_paper() -> None:
     rows = table_rows(run_script("scripts/random_levels.py", "--episodes", "4"))
     assert [r[0] for r in rows] == [
