@@ -93,9 +93,9 @@ class ShardedVecEnv(VecEnv):
     """``num_arenas`` arenas over ``workers`` processes, as one VecEnv of all their slots.
 
     Slots keep the unsharded order (arena-major). Each worker builds its shard with
-    ``make_shard(arenas)`` (picklable: the workers are started with ``forkserver`` where the
-    platform has it, else ``spawn``, as SB3's ``SubprocVecEnv``); shards hold the arenas in
-    blocks as even as possible, the first ones one arena more. A worker's exception is raised
+    ``make_shard(arenas)`` (started by ``fork`` where the platform has it, else ``spawn``, which
+    needs ``make_shard`` picklable); shards hold the arenas in blocks as even as possible, the
+    first ones one arena more. A worker's exception is raised
     here as it was raised there (a bad action is the same ``ValueError``), from a
     :class:`WorkerError` with the worker's traceback.
 
@@ -118,8 +118,10 @@ class ShardedVecEnv(VecEnv):
             self.num_arenas // workers + (s < self.num_arenas % workers) for s in range(workers)
         ]
         self.offsets = np.concatenate(([0], np.cumsum(self.arenas)[:-1])).tolist()
-        methods = mp.get_all_start_methods()
-        ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+        # fork where there is one: no start-up (a spawned worker re-imports torch and SB3, about
+        # 3 s), and no `if __name__ == "__main__":` needed in the user's script. A worker runs
+        # numpy and OpenCV only (no torch), as PyTorch's DataLoader workers do under fork.
+        ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
         self._remotes: list[Connection] = []
         self._processes: list[Any] = []
         self.closed = False

@@ -5,7 +5,8 @@
 Each measurement is a fresh process that trains with ``baselines.train.run`` (the real loop:
 rollouts, PPO updates, logging, checkpoints) for a fixed number of agent-steps and reports its
 training agent-steps/s (evaluation time excluded, as in ``results.json``) and its peak resident
-memory (of the process and its env workers together, sampled every 0.2 s). Every ``ROOT`` (a
+memory (its peak resident set, or the proportional set sizes of the process and its env
+workers together, sampled every 0.2 s, whichever is larger). Every ``ROOT`` (a
 checkout; default this one) is measured in turn, round-robin, so an A/B of a speed change shares
 the machine's phases. In the same run, two peers with the same rollout shape (8 copies, 100
 steps per rollout, 4 minibatches, 4 epochs):
@@ -40,30 +41,33 @@ def peak_rss_mib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
-def tree_rss_mib(pid: int) -> float:
-    """Resident memory of process ``pid`` and all its descendants now (Linux ``/proc``)."""
+def tree_pss_mib(pid: int) -> float:
+    """Memory of process ``pid`` and all its descendants now: the sum of their proportional set
+    sizes (Linux ``/proc``; pages that forked workers share with their parent count once)."""
     children: dict[int, list[int]] = {}
-    rss: dict[int, int] = {}
     for entry in os.listdir("/proc"):
         if not entry.isdigit():
             continue
         try:
             with open(f"/proc/{entry}/stat") as f:
-                fields = f.read().rsplit(")", 1)[1].split()
+                parent = int(f.read().rsplit(")", 1)[1].split()[1])
         except OSError:
             continue
-        children.setdefault(int(fields[1]), []).append(int(entry))  # fields[1]: the parent
-        rss[int(entry)] = int(fields[21])  # resident pages
-    total, todo = 0, [pid]
+        children.setdefault(parent, []).append(int(entry))
+    total_kib, todo = 0, [pid]
     while todo:
         p = todo.pop()
-        total += rss.get(p, 0)
         todo.extend(children.get(p, []))
-    return total * os.sysconf("SC_PAGE_SIZE") / 2**20
+        try:
+            with open(f"/proc/{p}/smaps_rollup") as f:
+                total_kib += next(int(line.split()[1]) for line in f if line.startswith("Pss:"))
+        except (OSError, StopIteration):
+            continue
+    return total_kib / 1024
 
 
 class TreeMemory:
-    """The peak of :func:`tree_rss_mib` of this process, sampled every 0.2 s while running
+    """The peak of :func:`tree_pss_mib` of this process, sampled every 0.2 s while running
     (a run's env workers are its descendants)."""
 
     def __enter__(self) -> TreeMemory:
@@ -76,7 +80,7 @@ class TreeMemory:
 
     def _sample(self) -> None:
         while not self._stop.wait(0.2):
-            self.peak = max(self.peak, tree_rss_mib(os.getpid()))
+            self.peak = max(self.peak, tree_pss_mib(os.getpid()))
 
     def __exit__(self, *exc: object) -> None:
         self._stop.set()

@@ -4,13 +4,15 @@ training run does not depend on the number of workers, and errors say what went 
 from __future__ import annotations
 
 import functools
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 import torch
-from baselines_testing import tiny_args
+from baselines_testing import REPO, tiny_args
 
 from baselines.checkpoints import load_model
 from baselines.config import available_cores, check_args
@@ -94,3 +96,19 @@ def test_bad_worker_counts_are_refused_with_what_is_allowed(tmp_path: Path) -> N
     with pytest.raises(ValueError, match="--num-env-runners"):
         check_args(tiny_args(tmp_path, env_workers=2, engine="rllib"))
     assert main(["--env-workers", "-1", "--timesteps", "100", "--out", str(tmp_path / "x")]) == 2
+
+
+def test_a_script_without_a_main_guard_trains_with_workers(tmp_path: Path) -> None:
+    code = (
+        "from baselines.config import PPOConfig, TrainArgs\n"
+        "from baselines.train import run\n"
+        "ppo = PPOConfig(num_arenas=2, n_steps=25, minibatches=2, n_epochs=1)\n"
+        f"r = run(TrainArgs(timesteps=150, evaluations=1, eval_episodes=1, checkpoints=1, "
+        f"progress=False, out={str(tmp_path / 'run')!r}, ppo=ppo, env_workers=2))\n"
+        "print(r['agent_steps'])\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=REPO
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "150"
