@@ -27,6 +27,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.vec_env import VecEnv, VecMonitor, VecNormalize
 
+from baselines.bootstrap import TruncationBootstrap
 from baselines.checkpoints import (
     CheckpointError,
     check_spaces,
@@ -277,7 +278,10 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
     if remaining > 0:
         model.learn(
             total_timesteps=remaining,
-            callback=CallbackList([callback, UpdateThreads(update_threads(args))]),
+            # TruncationBootstrap last: it rewrites the step's infos that SB3 reads after it.
+            callback=CallbackList(
+                [callback, UpdateThreads(update_threads(args)), TruncationBootstrap()]
+            ),
             progress_bar=args.progress,
             reset_num_timesteps=folder is None,
             tb_log_name="ppo",
