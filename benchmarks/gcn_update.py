@@ -92,7 +92,9 @@ def main() -> None:
 
     venv = TrackletVecEnv(vmpe.vector_env("cooperative_navigation_v1", 2, N=3))
     params = list(
-        make_model("gcn", venv, PPOConfig(num_arenas=2), 0, device="cpu").policy.parameters()
+        make_model(
+            "gcn", venv, PPOConfig(num_arenas=2, minibatches=2), 0, device="cpu"
+        ).policy.parameters()
     )
     for p in params:
         p.grad = torch.randn_like(p)
