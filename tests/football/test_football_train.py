@@ -2,16 +2,18 @@
 Tracklets+GCN on the SMM image, and None+CNN on the same image with each agent's identity plane.
 
 This checks the code, not the learning. ``baselines.train --task football_...`` goes through
-``baselines.envs.make_football_vec_env`` (the same path; test_football_cli.py).
+``baselines.envs.make_football_vec_env`` (the same path; test_football_cli.py), whose arenas env
+workers step as one process does (tested here).
 """
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from football_testing import make
 
 from baselines.config import PPOConfig
-from baselines.envs import PixelObservation, make_pettingzoo_vec_env
+from baselines.envs import PixelObservation, make_pettingzoo_vec_env, make_task_vec_env
 from baselines.policies import make_model
 from wrappers import SemanticTrackletWrapper
 
@@ -32,3 +34,21 @@ def test_ppo_trains_a_few_steps(arch: str, make_env) -> None:
     model.learn(total_timesteps=96)
     assert model.num_timesteps >= 96
     venv.close()
+
+
+def test_env_workers_step_football_arenas_as_one_process_does() -> None:
+    kwargs = {"representation": "tracklets", "N": 3}
+    one = make_task_vec_env("football_3v1", 2, seed=5, **kwargs)
+    sharded = make_task_vec_env("football_3v1", 2, seed=5, workers=2, **kwargs)
+    try:
+        a, b = one.reset(), sharded.reset()
+        assert all(np.array_equal(a[key], b[key]) for key in a)
+        gen = np.random.default_rng(0)
+        for _ in range(30):
+            actions = gen.integers(0, 19, one.num_envs)
+            (oa, ra, da, _), (ob, rb, db, _) = one.step(actions), sharded.step(actions)
+            assert all(np.array_equal(oa[key], ob[key]) for key in oa)
+            assert np.array_equal(ra, rb) and np.array_equal(da, db)
+    finally:
+        one.close()
+        sharded.close()
