@@ -201,7 +201,9 @@ class TrainArgs:
         env_workers: processes that step the training arenas during rollouts, each a block of
             them (``baselines.workers.ShardedVecEnv``; 0: one per core, at most one per arena;
             1: in this process): the same run, bit for bit, with the env work spread over the
-            cores. Not part of :meth:`identity`.
+            cores. Not part of :meth:`identity`. The command lines default to 0; here the
+            default is 1, since worker processes need the calling script to have
+            ``if __name__ == "__main__":`` (as SB3's ``SubprocVecEnv`` does).
         ppo: the shared hyperparameters.
         engine: ``sb3`` or ``rllib`` (see :data:`ENGINES`); part of :meth:`identity`, since the
             engines' runs differ (records from before the field existed are ``sb3``).
@@ -228,7 +230,7 @@ class TrainArgs:
     progress: bool = True
     device: str = "auto"
     threads: int = 0
-    env_workers: int = 0
+    env_workers: int = 1
     ppo: PPOConfig = field(default_factory=PPOConfig)
     engine: str = "sb3"
     address: str = ""

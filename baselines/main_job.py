@@ -47,6 +47,8 @@ class MainJobArgs:
         device: ``auto``, ``cpu`` or ``cuda``.
         threads: torch threads for the PPO updates (0: every core; 1 on a busy machine, where
             a second thread waits for a core that other jobs hold).
+        env_workers: processes that step the training arenas (``TrainArgs.env_workers``; 0:
+            one per core; the command line's default); the scores do not depend on it.
     """
 
     timesteps: int = BUDGET
@@ -56,6 +58,7 @@ class MainJobArgs:
     episodes: int = 100
     device: str = "auto"
     threads: int = 0
+    env_workers: int = 1
 
 
 def curve_png(results: dict[str, Any], random_mean: float, path: Path) -> Path:
@@ -108,6 +111,7 @@ def main_job(a: MainJobArgs) -> dict[str, Any]:
         progress=sys.stderr.isatty(),
         device=a.device,
         threads=a.threads,
+        env_workers=a.env_workers,
     )
     results = run(train_args, resume=(out / "train" / "config.json").exists())
     ev = evaluate(
@@ -156,6 +160,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--threads", type=int, default=d.threads, help="torch threads for updates (0: all cores)"
     )
+    p.add_argument(
+        "--env-workers",
+        type=int,
+        default=0,
+        help="processes that step the training arenas (0: one per core; same scores)",
+    )
     ns = p.parse_args(argv)
     if ns.minutes < 0 or ns.timesteps < 1:
         print(
@@ -166,7 +176,14 @@ def main(argv: list[str] | None = None) -> int:
     try:
         s = main_job(
             MainJobArgs(
-                ns.timesteps, ns.minutes, ns.out, ns.seed, ns.episodes, ns.device, ns.threads
+                ns.timesteps,
+                ns.minutes,
+                ns.out,
+                ns.seed,
+                ns.episodes,
+                ns.device,
+                ns.threads,
+                ns.env_workers,
             )
         )
     except (ValueError, FileExistsError) as err:

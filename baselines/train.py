@@ -347,7 +347,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--env-workers",
         type=int,
-        default=d.env_workers,
+        default=0,
         help="processes that step the training arenas (0: one per core; the same run, the env "
         "work spread)",
     )

@@ -93,8 +93,9 @@ class ShardedVecEnv(VecEnv):
     """``num_arenas`` arenas over ``workers`` processes, as one VecEnv of all their slots.
 
     Slots keep the unsharded order (arena-major). Each worker builds its shard with
-    ``make_shard(arenas)`` (started by ``fork`` where the platform has it, else ``spawn``, which
-    needs ``make_shard`` picklable); shards hold the arenas in blocks as even as possible, the
+    ``make_shard(arenas)`` (picklable: workers start by ``forkserver`` where the platform has
+    it, else ``spawn``, as SB3's ``SubprocVecEnv``; so, as there, a script that makes one needs
+    ``if __name__ == "__main__":``); shards hold the arenas in blocks as even as possible, the
     first ones one arena more. A worker's exception is raised
     here as it was raised there (a bad action is the same ``ValueError``), from a
     :class:`WorkerError` with the worker's traceback.
@@ -118,10 +119,15 @@ class ShardedVecEnv(VecEnv):
             self.num_arenas // workers + (s < self.num_arenas % workers) for s in range(workers)
         ]
         self.offsets = np.concatenate(([0], np.cumsum(self.arenas)[:-1])).tolist()
-        # fork where there is one: no start-up (a spawned worker re-imports torch and SB3, about
-        # 3 s), and no `if __name__ == "__main__":` needed in the user's script. A worker runs
-        # numpy and OpenCV only (no torch), as PyTorch's DataLoader workers do under fork.
-        ctx = mp.get_context("fork" if "fork" in mp.get_all_start_methods() else "spawn")
+        # Not fork: a child forked from a process with threads (torch's, pytest-xdist's) can
+        # inherit a lock another thread held, and hang (seen in the test suite). The
+        # forkserver's server has no threads; it imports the shard's module once, so a worker
+        # starts in about a second instead of importing torch and SB3 itself.
+        if "forkserver" in mp.get_all_start_methods():
+            ctx = mp.get_context("forkserver")
+            ctx.set_forkserver_preload([getattr(make_shard, "func", make_shard).__module__])
+        else:
+            ctx = mp.get_context("spawn")
         self._remotes: list[Connection] = []
         self._processes: list[Any] = []
         self.closed = False

@@ -103,6 +103,8 @@ def child_train(repr_: str, arch: str, agents: int, agent_steps: int, out: str) 
         eval_episodes=1,
         checkpoints=1,
         progress=False,
+        # What the command line trains with (one env worker per core), where the field exists.
+        **({"env_workers": 0} if "env_workers" in TrainArgs.__dataclass_fields__ else {}),
     )
     with TreeMemory() as memory:
         results = run(args)

@@ -4,20 +4,19 @@ training run does not depend on the number of workers, and errors say what went 
 from __future__ import annotations
 
 import functools
-import subprocess
-import sys
+import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 import torch
-from baselines_testing import REPO, tiny_args
+from baselines_testing import TINY_CLI, run_cli, tiny_args
 
 from baselines.checkpoints import load_model
-from baselines.config import available_cores, check_args
+from baselines.config import TrainArgs, available_cores, check_args
 from baselines.envs import make_task_vec_env, make_vmpe_vec_env
-from baselines.train import main, run
+from baselines.train import args_from_cli, main, run
 from baselines.workers import ShardedVecEnv, WorkerError
 
 
@@ -98,17 +97,23 @@ def test_bad_worker_counts_are_refused_with_what_is_allowed(tmp_path: Path) -> N
     assert main(["--env-workers", "-1", "--timesteps", "100", "--out", str(tmp_path / "x")]) == 2
 
 
-def test_a_script_without_a_main_guard_trains_with_workers(tmp_path: Path) -> None:
-    code = (
-        "from baselines.config import PPOConfig, TrainArgs\n"
-        "from baselines.train import run\n"
-        "ppo = PPOConfig(num_arenas=2, n_steps=25, minibatches=2, n_epochs=1)\n"
-        f"r = run(TrainArgs(timesteps=150, evaluations=1, eval_episodes=1, checkpoints=1, "
-        f"progress=False, out={str(tmp_path / 'run')!r}, ppo=ppo, env_workers=2))\n"
-        "print(r['agent_steps'])\n"
-    )
-    done = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=REPO
+def test_the_command_line_uses_workers_and_the_api_one_process(tmp_path: Path) -> None:
+    assert TrainArgs().env_workers == 1  # a script needs a main guard for workers
+    assert args_from_cli(["--out", str(tmp_path)])[0].env_workers == 0  # one per core
+    done = run_cli(
+        "baselines.train",
+        *TINY_CLI[:-3],
+        "--no-progress",
+        "--env-workers",
+        "2",
+        "--timesteps",
+        "150",
+        "--evaluations",
+        "1",
+        "--eval-episodes",
+        "1",
+        "--out",
+        str(tmp_path / "cli"),
     )
     assert done.returncode == 0, done.stderr
-    assert done.stdout.strip().splitlines()[-1] == "150"
+    assert json.loads((tmp_path / "cli" / "results.json").read_text())["agent_steps"] == 150
