@@ -3,10 +3,10 @@
 When an episode ends by time limit, SB3's rollout adds ``gamma * V(terminal observation)`` to
 the last reward (its issue #633), calling the value network once per finished slot. vmpe's
 arenas all end together every 25 steps, so a rollout of 32 arenas x 3 agents makes 96 calls of
-batch size one per episode end, about a tenth of a Tracklets+GCN rollout's time
-(docs/benchmarks.md). This callback does the same bootstrap in one call over all the step's
-truncated slots, before SB3's loop looks at them, and marks them done with
-(``TimeLimit.truncated`` set to ``False``), so SB3 does not add it twice.
+batch size one per episode end. This callback does the same bootstrap in one call over all the
+step's truncated slots, before SB3's loop looks at them, and sets their ``TimeLimit.truncated``
+to ``False``, so SB3 does not add it twice: Tracklets+GCN trains 1.08x faster
+(docs/benchmarks.md).
 
 The values are the same function of the same observations; the batched matrix products may
 round the last bit differently from SB3's batches of one.

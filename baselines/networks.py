@@ -58,8 +58,8 @@ class GCNLayer(nn.Module):
 
     On a real node ``i``, ``(A P)_i = S - P_i`` with ``S`` the sum of the real nodes, so the
     layer computes ``relu((P (W_self - W_other) + S W_other) / (K + 1))``: the same function as
-    the adjacency product in one node-wise matrix product instead of two (about 1.5x faster
-    forward and backward, docs/benchmarks.md). Padding nodes' outputs are not used: they are
+    the adjacency product in one node-wise matrix product instead of two (1.9x faster forward
+    and backward, docs/benchmarks.md). Padding nodes' outputs are not used: they are
     left out of the next layer's ``S`` and of the pooling.
 
     Args:

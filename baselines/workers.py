@@ -143,8 +143,7 @@ class ShardedVecEnv(VecEnv):
         answers = self._gather(range(workers))
         obs_space, act_space, slots = answers[0]
         self.num_agents = slots // self.arenas[0]
-        self.slots = [self.num_agents * a for a in self.arenas]
-        self._bounds = np.cumsum(self.slots)[:-1].tolist()
+        self._bounds = (self.num_agents * np.cumsum(self.arenas)[:-1]).tolist()
         super().__init__(self.num_agents * self.num_arenas, obs_space, act_space)
 
     # --------------------------------------------------------------------------- messages
