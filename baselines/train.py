@@ -27,6 +27,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.vec_env import VecEnv, VecMonitor, VecNormalize
 
+from baselines.allocator import keep_freed_memory
 from baselines.bootstrap import TruncationBootstrap
 from baselines.checkpoints import (
     CheckpointError,
@@ -242,6 +243,7 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
 
         return run_rllib(args, resume)
     torch.set_num_threads(1)
+    keep_freed_memory()  # the update's large tensors reuse freed memory: no page faults
     run_dir = prepare_run_dir(args, resume)
     folder = latest_checkpoint(run_dir) if resume else None
     env_kwargs = args.env_kwargs()
