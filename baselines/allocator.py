@@ -7,7 +7,8 @@ heap's free top back to the system past a trim threshold, so each new tensor pay
 again on first touch: about 30 ms per 68 MB here, a third of the CNN update. With ``mmap`` off
 and no trimming, freed blocks are reused as they are, as jemalloc or tcmalloc (PyTorch's tuning
 guide) would. The computation is unchanged, bit for bit. Measured: None+CNN and
-Segmentation+CNN train about 1.2-1.3x faster, Tracklets+GCN about 1.08x (docs/benchmarks.md).
+Segmentation+CNN train about 1.3x faster, the tracklet baselines use about 5 % less CPU
+(docs/benchmarks.md).
 
 Memory freed in a run is then not given back to the system until the process ends, so a
 process's peak resident memory is what it keeps.
