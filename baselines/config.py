@@ -191,6 +191,11 @@ class TrainArgs:
             ``evaluations`` evenly over the budget). GFootball's episodes end when the engine
             says, so there the finished episodes are counted (the paper: every 100); vmpe's
             have a fixed length.
+        eval_deterministic: also play each evaluation's episodes with the most likely actions
+            (the ``deterministic_*`` fields); ``False`` plays the sampled pass only (the
+            paper's GFootball protocol has one pass), which halves the evaluation episodes.
+            Part of :meth:`identity`, since it changes what a run records (records from before
+            the field existed played both passes: ``True``).
         checkpoints: checkpoints over the run (plus the final one).
         max_minutes: stop training after this wall time (0: no limit); the run then ends early.
         progress: show a progress bar.
@@ -225,6 +230,7 @@ class TrainArgs:
     evaluations: int = 40
     eval_episodes: int = 20
     eval_every_episodes: int = 0
+    eval_deterministic: bool = True
     checkpoints: int = 4
     max_minutes: float = 0.0
     progress: bool = True

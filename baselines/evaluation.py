@@ -11,6 +11,9 @@ noise on (``maddpg/eval.py``: ``select_action(..., action_noise=True)``); the sa
 torch generator seeded per evaluation, so they neither depend on nor disturb training's random
 stream. **Deterministic**: the policy's most likely actions, kept beside it (``deterministic_*``
 fields); an argmax policy can stay the same for many evaluations while the sampled one learns.
+A run with ``TrainArgs.eval_deterministic`` off (the football tier) plays the stochastic pass
+only: its records have no ``deterministic_*`` fields, and its sampled pass and its training are
+those of the same run with both passes, bit for bit.
 
 Reward convention: vmpe gives every agent the team reward each step. The paper's code base
 (PIC, ``maddpg/eval.py``) sums the shared reward over agents and steps, so an episode's reward
@@ -133,23 +136,28 @@ def sampling_seed(seed: int, device: torch.device | str = "cpu") -> Iterator[Non
 
 
 def evaluate_policy(
-    model: Any, venv: VecEnv, n_agents: int, seed: int, factor: int | None = None
+    model: Any,
+    venv: VecEnv,
+    n_agents: int,
+    seed: int,
+    factor: int | None = None,
+    deterministic: bool = True,
 ) -> dict[str, Any]:
-    """Both evaluations of ``model`` on the episodes of ``seed``: the stochastic summary (the
-    protocol's ``mean``, ``std``, ``team_mean``, ``team_std``) and the deterministic one under
-    ``deterministic_*`` keys, plus the stochastic per-episode team returns (``team``).
+    """The evaluations of ``model`` on the episodes of ``seed``: the stochastic summary (the
+    protocol's ``mean``, ``std``, ``team_mean``, ``team_std``) and its per-episode team returns
+    (``team``); with ``deterministic`` (the default) also the same episodes with the most
+    likely actions, under ``deterministic_*`` keys (``deterministic_team``: their returns).
+    Without it those keys are absent. The sampled pass comes first and is the same either way.
     ``factor``: :func:`summarize`'s (default ``n_agents``)."""
     with sampling_seed(seed, model.device):
         sampled = team_returns(model_act(model, deterministic=False), venv, n_agents, seed)
-    likeliest = team_returns(model_act(model), venv, n_agents, seed)
     factor = n_agents if factor is None else factor
-    deterministic = summarize(likeliest, factor)
-    return {
-        **summarize(sampled, factor),
-        **{f"deterministic_{k}": v for k, v in deterministic.items()},
-        "team": sampled,
-        "deterministic_team": likeliest,
-    }
+    stats: dict[str, Any] = {**summarize(sampled, factor), "team": sampled}
+    if deterministic:
+        likeliest = team_returns(model_act(model), venv, n_agents, seed)
+        stats |= {f"deterministic_{k}": v for k, v in summarize(likeliest, factor).items()}
+        stats["deterministic_team"] = likeliest
+    return stats
 
 
 def random_act(num_slots: int, n_actions: int, seed: int) -> ActFn:

@@ -68,9 +68,12 @@ class ProtocolBook:
         arena's agents end together)."""
         self.finished_episodes += int(np.count_nonzero(dones)) // self.args.agents
 
-    def final_metric(self, key: str = "mean") -> float:
+    def final_metric(self, key: str = "mean") -> float | None:
         """The run's final metric of ``key`` so far: the best evaluation on GFootball, the mean
-        of the last ten on vmpe (``baselines.evaluation.final_metric``)."""
+        of the last ten on vmpe (``baselines.evaluation.final_metric``); ``None`` for the
+        ``deterministic_*`` keys of a run that does not play the most likely actions."""
+        if key.startswith("deterministic_") and not self.args.eval_deterministic:
+            return None
         return final_metric(self.evaluations, key, best=is_football(self.args.task))
 
     def state(self) -> dict[str, Any]:
@@ -85,12 +88,14 @@ class ProtocolBook:
         }
 
     def record_evaluation(self, model: Any) -> dict[str, Any]:
-        """Both evaluations of ``model`` (anything with SB3's ``predict`` and ``device``) on the
-        run's evaluation episodes now, recorded; the new row."""
+        """The evaluations of ``model`` (anything with SB3's ``predict`` and ``device``) on the
+        run's evaluation episodes now, recorded; the new row. Sampled actions, and the most
+        likely ones (``deterministic_*``) unless ``args.eval_deterministic`` is off."""
         t0 = time.perf_counter()
         seed = EVAL_SEED + 1000 * self.args.seed
         factor = paper_factor(self.args.task, self.args.agents)
-        stats = evaluate_policy(model, self.eval_env, self.args.agents, seed, factor)
+        deterministic = self.args.eval_deterministic
+        stats = evaluate_policy(model, self.eval_env, self.args.agents, seed, factor, deterministic)
         self.eval_time += time.perf_counter() - t0
         row = {
             "evaluation": len(self.evaluations) + 1,

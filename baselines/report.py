@@ -46,6 +46,13 @@ def seed_stats(runs: list[dict[str, Any]], metric: str = "final_metric") -> tupl
     return float(finals.mean()), float(finals.std())
 
 
+def played_deterministic(result: dict[str, Any]) -> bool:
+    """Whether a run also played its evaluations with the most likely actions
+    (``TrainArgs.eval_deterministic``; every run recorded before the option existed did): its
+    ``final_metric_deterministic`` is a number, not ``None``."""
+    return result.get("final_metric_deterministic") is not None
+
+
 Reference = dict[tuple[str, int], tuple[float, float]]
 """``{(task, N): (mean, std over seeds)}`` of the random policy."""
 

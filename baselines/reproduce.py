@@ -27,6 +27,7 @@ import json
 import multiprocessing
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -57,6 +58,7 @@ from baselines.report import (
     claims,
     curves_png,
     football_claims,
+    played_deterministic,
     table1,
     table2,
     table3,
@@ -95,6 +97,8 @@ class Tier:
             ``evaluations`` over the budget (``TrainArgs.eval_every_episodes``; 0: spread).
         random_repeats: evaluations of the random policy per seed for the report's random row
             (default :data:`RANDOM_REPEATS`, like the final metric's ten evaluations).
+        eval_deterministic: the runs also play each evaluation with the most likely actions
+            (``TrainArgs.eval_deterministic``; ``False``: the sampled pass only).
     """
 
     name: str
@@ -112,6 +116,7 @@ class Tier:
     pairs: tuple[tuple[str, str], ...] | None = None
     eval_every_episodes: int = 0
     random_repeats: int = RANDOM_REPEATS
+    eval_deterministic: bool = True
 
     @property
     def football(self) -> bool:
@@ -183,6 +188,9 @@ TIERS: dict[str, Tier] = {
         evaluations=8,  # about that many at 100 episodes apart; sets the checkpoints' spacing
         eval_episodes=20,
         eval_every_episodes=100,
+        # The paper's GFootball protocol plays each evaluation once; a second pass with the most
+        # likely actions doubled the evaluation time (7.5 min an evaluation on pass and shoot).
+        eval_deterministic=False,
         # An evaluation of random actions costs 30 to 50 s here (long episodes): 3 per seed.
         random_repeats=3,
         dropout_cells=(),
@@ -194,7 +202,7 @@ TIERS: dict[str, Tier] = {
 (all six columns of Table I and the three rows of Table II at 1M agent-steps, 3 seeds),
 ``large`` (a cluster), ``football`` (GFootball, the paper's Table III: 3 vs 1 with keeper N = 3
 and pass and shoot with keeper N = 2, Tracklets+GCN vs None+CNN, 3 seeds, 240k agent-steps per
-run, 20 evaluation episodes every 100 training episodes; needs gfootball,
+run, 20 evaluation episodes every 100 training episodes, sampled actions only; needs gfootball,
 ``bash scripts/setup_football.sh``)."""
 
 
@@ -245,6 +253,7 @@ def _args(
         evaluations=tier.evaluations,
         eval_episodes=tier.eval_episodes,
         eval_every_episodes=tier.eval_every_episodes,
+        eval_deterministic=tier.eval_deterministic,
         checkpoints=2,
         progress=False,
         ppo=tier.ppo,
@@ -268,6 +277,42 @@ def finished(args: TrainArgs) -> dict[str, Any] | None:
     except TypeError:  # a field that no longer exists
         return None
     return results if same and results.get("status") == "done" else None
+
+
+def finished_with_both_passes(args: TrainArgs) -> dict[str, Any] | None:
+    """For a run that plays the sampled pass only (``eval_deterministic`` off), the results of
+    the same run finished with both evaluation passes (before its tier dropped the second),
+    else ``None``. The most likely actions play after the sampled ones and feed no random
+    stream that training or the sampled pass uses, so that run trained and recorded its
+    sampled pass as this one does: the report shows it until the run is trained again (it is
+    not :func:`finished`: it recorded another protocol)."""
+    if args.eval_deterministic:
+        return None
+    return finished(dataclasses.replace(args, eval_deterministic=True))
+
+
+class OtherRunsError(ValueError):
+    """Run directories of a study hold other runs, which training would not resume."""
+
+
+def other_runs(runs: list[TrainArgs]) -> list[str]:
+    """Each run of ``runs`` whose directory holds the ``config.json`` of another run (one that
+    ``--resume`` refuses to continue, e.g. made with both evaluation passes where the tier now
+    plays one), with the differing arguments (theirs, ours)."""
+    out = []
+    for args in runs:
+        path = Path(args.out) / "config.json"
+        if not path.exists():
+            continue
+        try:
+            theirs = from_dict(read_json(path)).identity()
+        except (ValueError, TypeError):
+            continue  # baselines.train names an unreadable config itself
+        ours = args.identity()
+        diff = {k: (theirs.get(k), v) for k, v in ours.items() if theirs.get(k) != v}
+        if diff:
+            out.append(f"{args.out} {diff}")
+    return out
 
 
 def run_one(config: dict[str, Any]) -> dict[str, Any]:
@@ -299,7 +344,8 @@ def reproduce(
     of the cores.
     ``command`` is the command line the report names (default: the tier's). ``engine``: the
     runs' ``engine``, ``address`` and ``num_env_runners`` (default SB3); RLlib runs go one at a
-    time (Ray spreads each run's sampling).
+    time (Ray spreads each run's sampling). Raises :class:`OtherRunsError`, before training
+    anything, where a run to train has a directory that holds another run (:func:`other_runs`).
     """
     out.mkdir(parents=True, exist_ok=True)
     engine = engine or {}
@@ -318,17 +364,38 @@ def reproduce(
     ]
     records: dict[str, dict[str, Any]] = {}
     todo = []
+    both = 0  # runs shown from a record of both evaluation passes (finished_with_both_passes)
     for args in runs:
         done = finished(args)
         if done is not None:
             records[args.out] = done
-        elif not report_only and (only is None or args.baseline in only):
+            continue
+        older = finished_with_both_passes(args)
+        if older is not None:
+            records[args.out] = older
+            both += 1
+        if not report_only and (only is None or args.baseline in only):
             todo.append(args)
+    older_text = (
+        f" ({both} more finished with both evaluation passes: the report shows them until they "
+        f"are trained again with the sampled pass only)"
+        if both
+        else ""
+    )
     print(
-        f"{tier.name} tier: {len(runs)} runs, {len(records)} finished, {len(todo)} to train, "
-        f"{jobs} at a time",
+        f"{tier.name} tier: {len(runs)} runs, {len(records) - both} finished{older_text}, "
+        f"{len(todo)} to train, {jobs} at a time",
         file=log,
     )
+    clashes = other_runs(todo)
+    if clashes:
+        raise OtherRunsError(
+            f"{len(clashes)} run directories hold other runs, which training would not resume "
+            f"(differing arguments: theirs, ours): {'; '.join(clashes)}. Move them away or use "
+            f"another --out; to keep the record of a run finished with both evaluation passes "
+            f"in the report until it is trained again, leave only its results.json and "
+            f"evaluations.csv there (what docs/results commits)"
+        )
     started = time.perf_counter()
     if jobs <= 1:
         for i, args in enumerate(todo, 1):
@@ -436,8 +503,9 @@ def estimate_hours(runs: list[TrainArgs], rates: dict[str, float]) -> list[float
         # The measured rates are vmpe's; GFootball's are not measured yet (nan).
         key = f"{args.repr}+{args.arch} N={args.agents}"
         rate = None if is_football(args.task) else rates.get(key)
-        # Every evaluation plays each episode twice: sampled and most likely actions.
-        steps = args.total_timesteps() + 2 * args.evaluations * args.eval_episodes * (
+        # Every evaluation plays each episode twice (sampled and most likely actions), or once.
+        passes = 2 if args.eval_deterministic else 1
+        steps = args.total_timesteps() + passes * args.evaluations * args.eval_episodes * (
             args.episode_steps * args.agents
         )
         hours.append(float("nan") if rate is None else steps / rate / 3600)
@@ -447,7 +515,8 @@ def estimate_hours(runs: list[TrainArgs], rates: dict[str, float]) -> list[float
 def from_records(args: TrainArgs, records: list[dict[str, Any] | None]) -> float:
     """A run's estimated wall time in hours from the finished ``records`` of its baseline, task
     and team size (their wall time per agent-step, evaluations included): the estimate where no
-    rate was measured (GFootball's); ``nan`` where none has finished."""
+    rate was measured (GFootball's); ``nan`` where none has finished. A record of both
+    evaluation passes overestimates a run that plays the sampled one only."""
     same = [
         r["wall_time_s"] / r["agent_steps"]
         for r in records
@@ -464,8 +533,13 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
     rates = json.loads(RATES.read_text())["rates"] if RATES.exists() else {}
     hours = estimate_hours(runs, rates)
     done = [finished(args) for args in runs]
+    older = [
+        finished_with_both_passes(args) if d is None else None
+        for args, d in zip(runs, done, strict=True)
+    ]
+    known = [d or o for d, o in zip(done, older, strict=True)]
     hours = [
-        from_records(args, done) if np.isnan(h) else h for args, h in zip(runs, hours, strict=True)
+        from_records(args, known) if np.isnan(h) else h for args, h in zip(runs, hours, strict=True)
     ]
     todo = sum(d is None for d in done)
     print(
@@ -473,12 +547,17 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
         f"train, {jobs} at a time (rates: {RATES})",
         file=log,
     )
-    for args, h, record in zip(runs, hours, done, strict=True):
+    for args, h, record, old in zip(runs, hours, done, older, strict=True):
         name = Path(args.out).name
         if record is not None:
             cost = f"finished ({record['wall_time_s'] / 60:.0f} min)"
         else:
             cost = "no measured rate, no finished run" if np.isnan(h) else f"~{h * 60:.0f} min"
+        if old is not None:
+            cost += (
+                f" (finished with both evaluation passes in {old['wall_time_s'] / 60:.0f} min; "
+                f"trains again with the sampled pass only)"
+            )
         print(f"  {name}: {args.total_timesteps():,} agent-steps, {cost}", file=log)
     left = np.array([h for h, record in zip(hours, done, strict=True) if record is None])
     serial = float(np.nansum(left))
@@ -592,7 +671,7 @@ def _vmpe_body(
         f"{list(tier.seeds)}, {tier.evaluations} evaluations of {tier.eval_episodes} episodes "
         f"per run; final metric = mean of the last ten evaluations; ± = std over seeds",
         "- evaluation: actions sampled from the policy, as PIC evaluates with its exploration "
-        "noise on; the same episodes with the most likely actions are in the last table",
+        "noise on" + _deterministic_text(results, tier),
         f"- reward: {first.get('reward_convention', '')}",
         "- the paper trained MADDPG for 60,000 episodes; ours is parameter-shared PPO with "
         "one set of hyperparameters for all representations: " + _ppo_text(tier.ppo),
@@ -616,10 +695,12 @@ def _vmpe_body(
         "",
         *(claims(results, reference) or ["- no comparable runs"]),
         "",
-        "## Table I layout, most likely actions (deterministic evaluation), ours / paper",
-        "",
-        table1(results, None, metric="final_metric_deterministic"),
-        "",
+        *_deterministic_section(
+            results,
+            tier,
+            "## Table I layout, most likely actions (deterministic evaluation), ours / paper",
+            lambda played: table1(played, None, metric="final_metric_deterministic"),
+        ),
         "![training curves](curves.png)",
         "",
     ]
@@ -634,8 +715,7 @@ def _football_body(
         f"evaluation episodes every {tier.eval_every_episodes} training episodes (the paper's "
         "schedule); final metric = the best evaluation's mean score difference (the paper's "
         "absolute metric); ± = std over seeds",
-        "- evaluation: actions sampled from the policy; the same episodes with the most likely "
-        "actions are in the last table",
+        "- evaluation: actions sampled from the policy" + _deterministic_text(results, tier),
         f"- reward: {first.get('reward_convention', '')}",
         "- images: the CNN and the detector see the super mini-map drawn as an RGB image "
         "(docs/football.md); the paper's CNN saw rendered frames, and its detector was a YOLOv3",
@@ -657,13 +737,60 @@ def _football_body(
         "",
         *(football_claims(results, reference) or ["- no comparable runs"]),
         "",
-        "## Most likely actions (deterministic evaluation): the best evaluation, ours / paper",
-        "",
-        table3(results, None, metric="final_metric_deterministic"),
-        "",
+        *_deterministic_section(
+            results,
+            tier,
+            "## Most likely actions (deterministic evaluation): the best evaluation, ours / paper",
+            lambda played: table3(played, None, metric="final_metric_deterministic"),
+        ),
         "![training curves](curves.png)",
         "",
     ]
+
+
+def _deterministic_text(results: list[dict[str, Any]], tier: Tier) -> str:
+    """How the report's runs played the most likely actions, after the evaluation bullet's
+    first clause (before any run has finished: how the tier's runs play them)."""
+    played = sum(played_deterministic(r) for r in results)
+    if (results and played == len(results)) or (not results and tier.eval_deterministic):
+        return "; the same episodes with the most likely actions are in the last table"
+    if not played:
+        return (
+            ", one pass (the runs did not play the most likely actions: `eval_deterministic` "
+            "off, as in the paper's GFootball protocol)"
+        )
+    return (
+        f"; {played} of the {len(results)} runs also played the same episodes with the most "
+        f"likely actions, in the last table"
+    )
+
+
+def _deterministic_section(
+    results: list[dict[str, Any]],
+    tier: Tier,
+    heading: str,
+    table: Callable[[list[dict[str, Any]]], str],
+) -> list[str]:
+    """The report's table of the most likely actions (``table`` of the runs that played them),
+    or a line saying that no run recorded them (nor will, before any run of a tier without
+    them has finished)."""
+    played = [r for r in results if played_deterministic(r)]
+    if not played and (results or not tier.eval_deterministic):
+        return [
+            heading,
+            "",
+            "Not recorded: the runs play their evaluations with sampled actions only "
+            "(`eval_deterministic` off, `--no-eval-deterministic`).",
+            "",
+        ]
+    lines = [heading, "", table(played), ""]
+    if len(played) < len(results):
+        lines += [
+            f"Not in this table: {len(results) - len(played)} of the {len(results)} runs, which "
+            f"played sampled actions only.",
+            "",
+        ]
+    return lines
 
 
 def _counts(values: Any) -> str:
@@ -777,16 +904,20 @@ def main(argv: list[str] | None = None) -> int:
         print(f"baselines.reproduce: error: {err}", file=sys.stderr)
         return 2
     only = tuple(ns.baselines) if ns.baselines else None
-    reproduce(
-        tier,
-        out,
-        ns.jobs,
-        report_only=ns.report_only,
-        device=ns.device,
-        only=only,
-        command=command,
-        engine=engine,
-    )
+    try:
+        reproduce(
+            tier,
+            out,
+            ns.jobs,
+            report_only=ns.report_only,
+            device=ns.device,
+            only=only,
+            command=command,
+            engine=engine,
+        )
+    except OtherRunsError as err:
+        print(f"baselines.reproduce: error: {err}", file=sys.stderr)
+        return 2
     return 0
 
 

@@ -103,7 +103,8 @@ class RLlibProtocol(ProtocolBook):
         self.num_timesteps = int((state or {}).get("num_timesteps", 0))
 
     def evaluate(self, policy: Any) -> dict[str, Any]:
-        """Both evaluations of ``policy`` now, on one torch thread, recorded."""
+        """The evaluations of ``policy`` now (both passes, or the sampled one where
+        ``args.eval_deterministic`` is off), on one torch thread, recorded."""
         torch.set_num_threads(1)
         return self.record_evaluation(policy)
 

@@ -83,6 +83,12 @@ EVAL_POLICY = (
     "deterministic_* fields: the same episodes with the most likely actions"
 )
 
+EVAL_POLICY_SAMPLED = (
+    "stochastic only: actions sampled from the policy (PIC evaluates with its exploration noise "
+    "on; the paper's GFootball protocol has this one pass); the most likely actions were not "
+    "played (eval_deterministic false: no deterministic_* fields, final_metric_deterministic null)"
+)
+
 
 class ProtocolCallback(ProtocolBook, BaseCallback):
     """Evaluates every ``eval_every`` training episodes, checkpoints, and keeps the record
@@ -113,7 +119,8 @@ class ProtocolCallback(ProtocolBook, BaseCallback):
         row = self.record_evaluation(self.model)
         self.logger.record("eval/mean_reward", row["mean"])
         self.logger.record("eval/team_return", row["team_mean"])
-        self.logger.record("eval/deterministic_mean_reward", row["deterministic_mean"])
+        if "deterministic_mean" in row:  # not with --no-eval-deterministic
+            self.logger.record("eval/deterministic_mean_reward", row["deterministic_mean"])
         self.logger.record("eval/final_metric", self.final_metric())
         return row
 
@@ -185,7 +192,7 @@ def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: 
             if is_football(args.task)
             else {}
         ),
-        "eval_policy": EVAL_POLICY,
+        "eval_policy": EVAL_POLICY if args.eval_deterministic else EVAL_POLICY_SAMPLED,
         "reward_convention": (
             FOOTBALL_REWARD_CONVENTION if is_football(args.task) else REWARD_CONVENTION
         ),
@@ -338,6 +345,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=d.eval_every_episodes,
         help="evaluate every this many training episodes (0: --evaluations spread evenly)",
     )
+    p.add_argument(
+        "--no-eval-deterministic",
+        action="store_true",
+        help="play each evaluation's episodes with sampled actions only (the paper's GFootball "
+        "protocol: one pass); by default they are played again with the most likely actions "
+        "(the deterministic_* fields)",
+    )
     p.add_argument("--checkpoints", type=int, default=d.checkpoints)
     p.add_argument(
         "--max-minutes", type=float, default=d.max_minutes, help="wall-time cap (0: none)"
@@ -402,6 +416,7 @@ def args_from_cli(argv: list[str] | None = None) -> tuple[TrainArgs, bool]:
         evaluations=ns.evaluations,
         eval_episodes=ns.eval_episodes,
         eval_every_episodes=ns.eval_every_episodes,
+        eval_deterministic=not ns.no_eval_deterministic,
         checkpoints=ns.checkpoints,
         max_minutes=ns.max_minutes,
         progress=not ns.no_progress,

@@ -1,4 +1,4 @@
-"""baselines.allocator: large freed blocks stay in the process (glibc), nothing changes elsewhere."""
+"""baselines.allocator: large freed blocks stay in the process (glibc), nothing else changes."""
 
 from __future__ import annotations
 

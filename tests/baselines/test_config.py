@@ -18,8 +18,10 @@ from baselines.config import (
     VMPE_TASKS,
     TrainArgs,
     check_args,
+    from_dict,
+    to_dict,
 )
-from baselines.train import build_parser
+from baselines.train import args_from_cli, build_parser
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -69,3 +71,20 @@ def test_eval_every_episodes_overrides_the_spread_evaluations() -> None:
     assert parsed.eval_every_episodes == 100
     with pytest.raises(ValueError, match=r"^--eval-every-episodes must be >= 0 .*got -1"):
         check_args(TrainArgs(eval_every_episodes=-1))
+
+
+def test_eval_deterministic_is_part_of_a_runs_identity_and_a_flag() -> None:
+    both = TrainArgs()
+    assert both.eval_deterministic is True
+    assert TrainArgs(eval_deterministic=False).identity() != both.identity()
+    assert TrainArgs(eval_deterministic=False).identity()["eval_deterministic"] is False
+    assert args_from_cli([])[0].eval_deterministic is True
+    assert args_from_cli(["--no-eval-deterministic"])[0].eval_deterministic is False
+
+
+def test_a_config_written_before_eval_deterministic_loads_with_both_passes() -> None:
+    old_config = to_dict(TrainArgs(seed=4))
+    del old_config["eval_deterministic"]  # config.json / results.json from before the field
+    loaded = from_dict(old_config)
+    assert loaded.eval_deterministic is True
+    assert loaded.identity() == TrainArgs(seed=4).identity()

@@ -57,6 +57,18 @@ def test_sampled_evaluation_is_reproducible_and_leaves_training_rng_alone(
     assert a["mean"] == pytest.approx(3 * a["team"].mean())
 
 
+def test_without_the_deterministic_pass_the_sampled_one_is_the_same(model_and_env: tuple) -> None:
+    model, venv = model_and_env
+    both = evaluate_policy(model, venv, 3, seed=50)
+    torch.manual_seed(7)
+    before = torch.get_rng_state()
+    sampled = evaluate_policy(model, venv, 3, seed=50, deterministic=False)
+    assert torch.equal(torch.get_rng_state(), before)
+    assert set(sampled) == {"mean", "std", "team_mean", "team_std", "team"}
+    np.testing.assert_array_equal(sampled["team"], both["team"])
+    assert {k: sampled[k] for k in ("mean", "std")} == {k: both[k] for k in ("mean", "std")}
+
+
 def test_sampled_actions_differ_from_the_most_likely(model_and_env: tuple) -> None:
     model, venv = model_and_env
     venv.seed(0)

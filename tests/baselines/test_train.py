@@ -7,6 +7,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
+import torch
 from baselines_testing import tiny_args
 
 from baselines.checkpoints import CheckpointError, load_model
@@ -37,6 +38,37 @@ def test_two_runs_with_one_seed_are_identical(tmp_path: Path) -> None:
         r = run(tiny_args(tmp_path / name, repr="pixels", arch="cnn", seed=3))
         metrics.append((r["final_metric"], [(e["mean"], e["std"]) for e in r["evaluations"]]))
     assert metrics[0] == metrics[1]
+
+
+SAMPLED = ("evaluation", "train_episodes", "agent_steps", "mean", "std", "team_mean", "team_std")
+"""An evaluation row's fields that do not depend on the deterministic pass (nor the clock)."""
+
+
+def test_a_run_without_the_deterministic_pass_trains_and_samples_the_same(tmp_path: Path) -> None:
+    """The most likely actions play after the sampled ones and feed no random stream that
+    training (torch's, numpy's minibatch order, the arenas' detection dropping) or the next
+    evaluation's sampled pass uses: leaving them out changes nothing else, bit for bit."""
+    kwargs = {"timesteps": 450, "evaluations": 3, "drop_rate": 0.2, "seed": 1}
+    both = run(tiny_args(tmp_path / "both", **kwargs))
+    one = run(tiny_args(tmp_path / "one", eval_deterministic=False, **kwargs))
+    assert len(one["evaluations"]) == len(both["evaluations"]) == 3
+    for row, full in zip(one["evaluations"], both["evaluations"], strict=True):
+        assert not [key for key in row if key.startswith("deterministic_")]
+        assert {k: row[k] for k in SAMPLED} == {k: full[k] for k in SAMPLED}
+    for key in ("final_metric", "final_metric_team", "agent_steps", "train_episodes"):
+        assert one[key] == both[key], key
+    assert isinstance(both["final_metric_deterministic"], float)
+    assert one["final_metric_deterministic"] is None
+    assert one["eval_policy"].startswith("stochastic only") and "not played" in one["eval_policy"]
+    assert one["config"]["eval_deterministic"] is False
+    header, *rows = (tmp_path / "one" / "evaluations.csv").read_text().splitlines()
+    assert header == "evaluation,train_episodes,agent_steps,wall_time_s,mean,std,team_mean,team_std"
+    assert len(rows) == 3 and all(row.count(",") == header.count(",") for row in rows)
+    weights = [
+        load_model(tmp_path / name / "model.zip").policy.state_dict() for name in ("one", "both")
+    ]
+    assert weights[0].keys() == weights[1].keys()
+    assert all(torch.equal(weights[0][k], weights[1][k]) for k in weights[0])
 
 
 def test_resume_continues_the_protocol(tmp_path: Path) -> None:

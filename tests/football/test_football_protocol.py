@@ -22,6 +22,7 @@ TINY = Tier(
     evaluations=2,
     eval_episodes=2,
     eval_every_episodes=1,
+    eval_deterministic=False,  # as the football tier: the sampled pass only
     dropout_cells=(),
     references=False,
     pairs=(("tracklets", "gcn"), ("pixels", "cnn")),
@@ -52,6 +53,10 @@ def test_football_runs_count_real_episodes_and_keep_the_best_evaluation(tier_dir
             sum(row["mean"] for row in rows[-10:]) / len(rows[-10:])
         )
         assert results["final_metric_note"].startswith("the best evaluation's mean")
+        # One pass: no most likely actions recorded.
+        assert results["final_metric_deterministic"] is None
+        assert results["eval_policy"].startswith("stochastic only")
+        assert not [key for row in rows for key in row if key.startswith("deterministic_")]
 
 
 def test_the_football_report_has_the_table_iii_layout(tier_dir: Path) -> None:
@@ -61,6 +66,9 @@ def test_the_football_report_has_the_table_iii_layout(tier_dir: Path) -> None:
     assert "Pass and shoot with keeper N=2: ours / paper" in report
     assert "evaluation episodes every 1 training episodes" in report
     assert "| Random policy | — |" in report and "Table I layout" not in report
+    deterministic = report.split("## Most likely actions (deterministic evaluation)", 1)[1]
+    assert deterministic.split("\n\n")[1].startswith("Not recorded: the runs play their")
+    assert "nan" not in report.lower()
     before = report
     reproduce(TINY, tier_dir, jobs=1, report_only=True)
     assert (tier_dir / "results.md").read_text() == before  # from the records alone

@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 from football_testing import make
 
-from baselines.config import PPOConfig
+from baselines.config import PPOConfig, TrainArgs
 from baselines.envs import PixelObservation, make_pettingzoo_vec_env, make_task_vec_env
 from baselines.policies import make_model
+from baselines.train import run
 from wrappers import SemanticTrackletWrapper
 
 
@@ -52,3 +53,41 @@ def test_env_workers_step_football_arenas_as_one_process_does() -> None:
     finally:
         one.close()
         sharded.close()
+
+
+SAMPLED = ("evaluation", "train_episodes", "agent_steps", "mean", "std", "team_mean", "team_std")
+
+
+def test_without_the_deterministic_pass_a_football_run_trains_and_samples_the_same(
+    tmp_path,
+) -> None:
+    """The engines of the evaluation arenas share no random state with the training arenas or
+    with the next evaluation's sampled pass: leaving the most likely actions out changes
+    nothing else, bit for bit."""
+    results = {}
+    for deterministic in (True, False):
+        args = TrainArgs(
+            task="football_pass_shoot",
+            agents=2,
+            repr="tracklets",
+            arch="gcn",
+            timesteps=2 * 2 * 2 * 40,  # two rollouts of 2 arenas x 2 agents x 40 steps
+            seed=2,
+            out=str(tmp_path / str(deterministic)),
+            evaluations=2,
+            eval_episodes=2,
+            eval_every_episodes=1,
+            eval_deterministic=deterministic,
+            progress=False,
+            env_workers=1,
+            ppo=PPOConfig(num_arenas=2, n_steps=40, minibatches=2, n_epochs=1),
+        )
+        results[deterministic] = run(args)
+    both, one = results[True], results[False]
+    # An evaluation when the first training episode ends, PPO updates after it, a final one.
+    assert len(one["evaluations"]) == len(both["evaluations"]) >= 2
+    for row, full in zip(one["evaluations"], both["evaluations"], strict=True):
+        assert {k: row[k] for k in SAMPLED} == {k: full[k] for k in SAMPLED}
+        assert "deterministic_mean" not in row and "deterministic_mean" in full
+    assert one["final_metric"] == both["final_metric"]
+    assert one["final_metric_deterministic"] is None
