@@ -195,7 +195,8 @@ class TrainArgs:
             (the ``deterministic_*`` fields); ``False`` plays the sampled pass only (the
             paper's GFootball protocol has one pass), which halves the evaluation episodes.
             Part of :meth:`identity`, since it changes what a run records (records from before
-            the field existed played both passes: ``True``).
+            the field existed played both passes: ``True``); ``baselines.reproduce.finished``
+            counts a run with both passes as finished for the same run without the second.
         checkpoints: checkpoints over the run (plus the final one).
         max_minutes: stop training after this wall time (0: no limit); the run then ends early.
         progress: show a progress bar.

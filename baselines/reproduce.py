@@ -273,46 +273,15 @@ def finished(args: TrainArgs) -> dict[str, Any] | None:
         # Through TrainArgs, so that a field added since (at its default) still matches; how
         # a run was executed (device, threads, progress bar) does not matter.
         done = from_dict(results.get("config", {}))
-        same = done.identity() == args.identity() and done.timesteps == args.timesteps
     except TypeError:  # a field that no longer exists
         return None
+    if done.eval_deterministic and not args.eval_deterministic:
+        # A run that also played the most likely actions trained and recorded its sampled
+        # pass as the run without them does, bit for bit (that pass comes first and feeds no
+        # random stream of the others; tested): its record is that run's, with more fields.
+        done = dataclasses.replace(done, eval_deterministic=False)
+    same = done.identity() == args.identity() and done.timesteps == args.timesteps
     return results if same and results.get("status") == "done" else None
-
-
-def finished_with_both_passes(args: TrainArgs) -> dict[str, Any] | None:
-    """For a run that plays the sampled pass only (``eval_deterministic`` off), the results of
-    the same run finished with both evaluation passes (before its tier dropped the second),
-    else ``None``. The most likely actions play after the sampled ones and feed no random
-    stream that training or the sampled pass uses, so that run trained and recorded its
-    sampled pass as this one does: the report shows it until the run is trained again (it is
-    not :func:`finished`: it recorded another protocol)."""
-    if args.eval_deterministic:
-        return None
-    return finished(dataclasses.replace(args, eval_deterministic=True))
-
-
-class OtherRunsError(ValueError):
-    """Run directories of a study hold other runs, which training would not resume."""
-
-
-def other_runs(runs: list[TrainArgs]) -> list[str]:
-    """Each run of ``runs`` whose directory holds the ``config.json`` of another run (one that
-    ``--resume`` refuses to continue, e.g. made with both evaluation passes where the tier now
-    plays one), with the differing arguments (theirs, ours)."""
-    out = []
-    for args in runs:
-        path = Path(args.out) / "config.json"
-        if not path.exists():
-            continue
-        try:
-            theirs = from_dict(read_json(path)).identity()
-        except (ValueError, TypeError):
-            continue  # baselines.train names an unreadable config itself
-        ours = args.identity()
-        diff = {k: (theirs.get(k), v) for k, v in ours.items() if theirs.get(k) != v}
-        if diff:
-            out.append(f"{args.out} {diff}")
-    return out
 
 
 def run_one(config: dict[str, Any]) -> dict[str, Any]:
@@ -344,8 +313,7 @@ def reproduce(
     of the cores.
     ``command`` is the command line the report names (default: the tier's). ``engine``: the
     runs' ``engine``, ``address`` and ``num_env_runners`` (default SB3); RLlib runs go one at a
-    time (Ray spreads each run's sampling). Raises :class:`OtherRunsError`, before training
-    anything, where a run to train has a directory that holds another run (:func:`other_runs`).
+    time (Ray spreads each run's sampling).
     """
     out.mkdir(parents=True, exist_ok=True)
     engine = engine or {}
@@ -364,38 +332,17 @@ def reproduce(
     ]
     records: dict[str, dict[str, Any]] = {}
     todo = []
-    both = 0  # runs shown from a record of both evaluation passes (finished_with_both_passes)
     for args in runs:
         done = finished(args)
         if done is not None:
             records[args.out] = done
-            continue
-        older = finished_with_both_passes(args)
-        if older is not None:
-            records[args.out] = older
-            both += 1
-        if not report_only and (only is None or args.baseline in only):
+        elif not report_only and (only is None or args.baseline in only):
             todo.append(args)
-    older_text = (
-        f" ({both} more finished with both evaluation passes: the report shows them until they "
-        f"are trained again with the sampled pass only)"
-        if both
-        else ""
-    )
     print(
-        f"{tier.name} tier: {len(runs)} runs, {len(records) - both} finished{older_text}, "
-        f"{len(todo)} to train, {jobs} at a time",
+        f"{tier.name} tier: {len(runs)} runs, {len(records)} finished, {len(todo)} to train, "
+        f"{jobs} at a time",
         file=log,
     )
-    clashes = other_runs(todo)
-    if clashes:
-        raise OtherRunsError(
-            f"{len(clashes)} run directories hold other runs, which training would not resume "
-            f"(differing arguments: theirs, ours): {'; '.join(clashes)}. Move them away or use "
-            f"another --out; to keep the record of a run finished with both evaluation passes "
-            f"in the report until it is trained again, leave only its results.json and "
-            f"evaluations.csv there (what docs/results commits)"
-        )
     started = time.perf_counter()
     if jobs <= 1:
         for i, args in enumerate(todo, 1):
@@ -533,13 +480,8 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
     rates = json.loads(RATES.read_text())["rates"] if RATES.exists() else {}
     hours = estimate_hours(runs, rates)
     done = [finished(args) for args in runs]
-    older = [
-        finished_with_both_passes(args) if d is None else None
-        for args, d in zip(runs, done, strict=True)
-    ]
-    known = [d or o for d, o in zip(done, older, strict=True)]
     hours = [
-        from_records(args, known) if np.isnan(h) else h for args, h in zip(runs, hours, strict=True)
+        from_records(args, done) if np.isnan(h) else h for args, h in zip(runs, hours, strict=True)
     ]
     todo = sum(d is None for d in done)
     print(
@@ -547,17 +489,12 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
         f"train, {jobs} at a time (rates: {RATES})",
         file=log,
     )
-    for args, h, record, old in zip(runs, hours, done, older, strict=True):
+    for args, h, record in zip(runs, hours, done, strict=True):
         name = Path(args.out).name
         if record is not None:
             cost = f"finished ({record['wall_time_s'] / 60:.0f} min)"
         else:
             cost = "no measured rate, no finished run" if np.isnan(h) else f"~{h * 60:.0f} min"
-        if old is not None:
-            cost += (
-                f" (finished with both evaluation passes in {old['wall_time_s'] / 60:.0f} min; "
-                f"trains again with the sampled pass only)"
-            )
         print(f"  {name}: {args.total_timesteps():,} agent-steps, {cost}", file=log)
     left = np.array([h for h, record in zip(hours, done, strict=True) if record is None])
     serial = float(np.nansum(left))
@@ -904,20 +841,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"baselines.reproduce: error: {err}", file=sys.stderr)
         return 2
     only = tuple(ns.baselines) if ns.baselines else None
-    try:
-        reproduce(
-            tier,
-            out,
-            ns.jobs,
-            report_only=ns.report_only,
-            device=ns.device,
-            only=only,
-            command=command,
-            engine=engine,
-        )
-    except OtherRunsError as err:
-        print(f"baselines.reproduce: error: {err}", file=sys.stderr)
-        return 2
+    reproduce(
+        tier,
+        out,
+        ns.jobs,
+        report_only=ns.report_only,
+        device=ns.device,
+        only=only,
+        command=command,
+        engine=engine,
+    )
     return 0
 
 

@@ -7,13 +7,12 @@ from __future__ import annotations
 import dataclasses
 import io
 import json
-import shutil
 from pathlib import Path
 
 import pytest
 
 from baselines.config import PPOConfig
-from baselines.reproduce import TIERS, OtherRunsError, Tier, plan, print_plan, reproduce
+from baselines.reproduce import TIERS, Tier, plan, print_plan, reproduce
 
 BOTH = Tier(
     "tiny",
@@ -29,7 +28,6 @@ BOTH = Tier(
     random_repeats=1,
 )
 SAMPLED = dataclasses.replace(BOTH, seeds=(0, 1), eval_deterministic=False)
-SAMPLED_KEYS = ("evaluation", "train_episodes", "agent_steps", "mean", "std", "team_mean")
 DETERMINISTIC_TABLE = "## Table I layout, most likely actions (deterministic evaluation)"
 
 
@@ -51,13 +49,11 @@ def test_a_tier_without_the_deterministic_pass_reports_it_as_not_recorded(
 ) -> None:
     monkeypatch.chdir(tmp_path)
     out = Path("study")
-    reproduce(BOTH, out, jobs=1, log=io.StringIO())  # seed 1, both passes
-    both = record(out, 1)
-    assert both["config"]["eval_deterministic"] is True
-
     reproduce(dataclasses.replace(SAMPLED, seeds=(0,)), out, jobs=1, log=io.StringIO())
     report = (out / "results.md").read_text()
+    assert record(out, 0)["config"]["eval_deterministic"] is False
     assert record(out, 0)["final_metric_deterministic"] is None
+    assert "deterministic_mean" not in record(out, 0)["evaluations"][0]
     assert "nan" not in report.lower()
     section = report.split(DETERMINISTIC_TABLE, 1)[1]
     assert section.split("\n\n")[1].startswith("Not recorded: the runs play their evaluations")
@@ -65,44 +61,32 @@ def test_a_tier_without_the_deterministic_pass_reports_it_as_not_recorded(
     summary = json.loads((out / "summary.json").read_text())
     assert summary["runs"][0]["final_metric_deterministic"] is None
 
-    # Seed 1's record of both passes is the report's until seed 1 is trained again.
+
+def test_a_run_finished_with_both_passes_counts_for_the_sampled_pass_only(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Its training and sampled pass are the same (tests/baselines/test_train.py): not retrained;
+    the report shows its most likely actions beside the runs without them."""
+    monkeypatch.chdir(tmp_path)
+    out = Path("study")
+    reproduce(BOTH, out, jobs=1, log=io.StringIO())  # seed 1, both passes
+    both = record(out, 1)
+    assert both["config"]["eval_deterministic"] is True
     log = io.StringIO()
-    reproduce(SAMPLED, out, jobs=1, log=log, report_only=True)
-    assert "2 runs, 1 finished (1 more finished with both evaluation passes" in log.getvalue()
-    assert ", 0 to train" in log.getvalue()
+    reproduce(SAMPLED, out, jobs=1, log=log)  # seeds 0 and 1, the sampled pass only
+    assert "2 runs, 1 finished, 1 to train" in log.getvalue()
+    assert record(out, 1) == both and record(out, 0)["config"]["eval_deterministic"] is False
     report = (out / "results.md").read_text()
     assert "runs finished: 2 of 2" in report and "nan" not in report.lower()
     assert "1 of the 2 runs also played the same episodes with the most likely actions" in report
     assert "Not in this table: 1 of the 2 runs, which played sampled actions only." in report
     log = io.StringIO()
     print_plan(SAMPLED, out, jobs=1, log=log)
-    lines = log.getvalue().splitlines()
-    assert "2 runs, 1 finished in study, 1 to train" in lines[0]
-    assert lines[2].startswith("  navigation_N3_state_mlp_s1:")
-    assert "(finished with both evaluation passes in " in lines[2]
-
-    # Its directory still holds that run (config.json, checkpoints): refused before training.
-    seed1 = out / "runs" / "navigation_N3_state_mlp_s1"
-    with pytest.raises(OtherRunsError, match=r"1 run directories hold other runs") as err:
-        reproduce(SAMPLED, out, jobs=1, log=io.StringIO())
-    assert str(seed1) in str(err.value) and "'eval_deterministic': (True, False)" in str(err.value)
-    assert record(out, 0)["status"] == "done" and record(out, 1) == both  # nothing trained
-    for path in seed1.iterdir():  # keep only the record, as docs/results commits it
-        if path.name not in ("results.json", "evaluations.csv"):
-            shutil.rmtree(path) if path.is_dir() else path.unlink()
+    assert "2 runs, 2 finished in study, 0 to train" in log.getvalue().splitlines()[0]
+    # Not the other way: a run that asks for both passes is not finished by one that played one.
     log = io.StringIO()
-    reproduce(SAMPLED, out, jobs=1, log=log)
-    assert "2 runs, 1 finished (1 more finished with both evaluation passes" in log.getvalue()
-    assert ", 1 to train" in log.getvalue()
-    again = record(out, 1)
-    assert again["config"]["eval_deterministic"] is False
-    # The same training and sampled pass as the record of both passes, bit for bit.
-    for row, full in zip(again["evaluations"], both["evaluations"], strict=True):
-        assert {k: row[k] for k in SAMPLED_KEYS} == {k: full[k] for k in SAMPLED_KEYS}
-        assert "deterministic_mean" not in row and "deterministic_mean" in full
-    assert again["final_metric"] == both["final_metric"]
-    report = (out / "results.md").read_text()
-    assert "Not recorded: the runs play their evaluations" in report
+    print_plan(dataclasses.replace(BOTH, seeds=(0,)), out, jobs=1, log=log)
+    assert "1 runs, 0 finished in study, 1 to train" in log.getvalue().splitlines()[0]
 
 
 def test_before_any_run_the_report_says_what_the_tier_records(
