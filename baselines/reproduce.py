@@ -27,6 +27,7 @@ import json
 import multiprocessing
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -57,6 +58,7 @@ from baselines.report import (
     claims,
     curves_png,
     football_claims,
+    played_deterministic,
     table1,
     table2,
     table3,
@@ -95,6 +97,8 @@ class Tier:
             ``evaluations`` over the budget (``TrainArgs.eval_every_episodes``; 0: spread).
         random_repeats: evaluations of the random policy per seed for the report's random row
             (default :data:`RANDOM_REPEATS`, like the final metric's ten evaluations).
+        eval_deterministic: the runs also play each evaluation with the most likely actions
+            (``TrainArgs.eval_deterministic``; ``False``: the sampled pass only).
     """
 
     name: str
@@ -112,6 +116,7 @@ class Tier:
     pairs: tuple[tuple[str, str], ...] | None = None
     eval_every_episodes: int = 0
     random_repeats: int = RANDOM_REPEATS
+    eval_deterministic: bool = True
 
     @property
     def football(self) -> bool:
@@ -183,6 +188,9 @@ TIERS: dict[str, Tier] = {
         evaluations=8,  # about that many at 100 episodes apart; sets the checkpoints' spacing
         eval_episodes=20,
         eval_every_episodes=100,
+        # The paper's GFootball protocol plays each evaluation once; a second pass with the most
+        # likely actions doubled the evaluation time (7.5 min an evaluation on pass and shoot).
+        eval_deterministic=False,
         # An evaluation of random actions costs 30 to 50 s here (long episodes): 3 per seed.
         random_repeats=3,
         dropout_cells=(),
@@ -194,7 +202,7 @@ TIERS: dict[str, Tier] = {
 (all six columns of Table I and the three rows of Table II at 1M agent-steps, 3 seeds),
 ``large`` (a cluster), ``football`` (GFootball, the paper's Table III: 3 vs 1 with keeper N = 3
 and pass and shoot with keeper N = 2, Tracklets+GCN vs None+CNN, 3 seeds, 240k agent-steps per
-run, 20 evaluation episodes every 100 training episodes; needs gfootball,
+run, 20 evaluation episodes every 100 training episodes, sampled actions only; needs gfootball,
 ``bash scripts/setup_football.sh``)."""
 
 
@@ -245,6 +253,7 @@ def _args(
         evaluations=tier.evaluations,
         eval_episodes=tier.eval_episodes,
         eval_every_episodes=tier.eval_every_episodes,
+        eval_deterministic=tier.eval_deterministic,
         checkpoints=2,
         progress=False,
         ppo=tier.ppo,
@@ -264,9 +273,14 @@ def finished(args: TrainArgs) -> dict[str, Any] | None:
         # Through TrainArgs, so that a field added since (at its default) still matches; how
         # a run was executed (device, threads, progress bar) does not matter.
         done = from_dict(results.get("config", {}))
-        same = done.identity() == args.identity() and done.timesteps == args.timesteps
     except TypeError:  # a field that no longer exists
         return None
+    if done.eval_deterministic and not args.eval_deterministic:
+        # A run that also played the most likely actions trained and recorded its sampled
+        # pass as the run without them does, bit for bit (that pass comes first and feeds no
+        # random stream of the others; tested): its record is that run's, with more fields.
+        done = dataclasses.replace(done, eval_deterministic=False)
+    same = done.identity() == args.identity() and done.timesteps == args.timesteps
     return results if same and results.get("status") == "done" else None
 
 
@@ -436,8 +450,9 @@ def estimate_hours(runs: list[TrainArgs], rates: dict[str, float]) -> list[float
         # The measured rates are vmpe's; GFootball's are not measured yet (nan).
         key = f"{args.repr}+{args.arch} N={args.agents}"
         rate = None if is_football(args.task) else rates.get(key)
-        # Every evaluation plays each episode twice: sampled and most likely actions.
-        steps = args.total_timesteps() + 2 * args.evaluations * args.eval_episodes * (
+        # Every evaluation plays each episode twice (sampled and most likely actions), or once.
+        passes = 2 if args.eval_deterministic else 1
+        steps = args.total_timesteps() + passes * args.evaluations * args.eval_episodes * (
             args.episode_steps * args.agents
         )
         hours.append(float("nan") if rate is None else steps / rate / 3600)
@@ -447,7 +462,8 @@ def estimate_hours(runs: list[TrainArgs], rates: dict[str, float]) -> list[float
 def from_records(args: TrainArgs, records: list[dict[str, Any] | None]) -> float:
     """A run's estimated wall time in hours from the finished ``records`` of its baseline, task
     and team size (their wall time per agent-step, evaluations included): the estimate where no
-    rate was measured (GFootball's); ``nan`` where none has finished."""
+    rate was measured (GFootball's); ``nan`` where none has finished. A record of both
+    evaluation passes overestimates a run that plays the sampled one only."""
     same = [
         r["wall_time_s"] / r["agent_steps"]
         for r in records
@@ -592,7 +608,7 @@ def _vmpe_body(
         f"{list(tier.seeds)}, {tier.evaluations} evaluations of {tier.eval_episodes} episodes "
         f"per run; final metric = mean of the last ten evaluations; ± = std over seeds",
         "- evaluation: actions sampled from the policy, as PIC evaluates with its exploration "
-        "noise on; the same episodes with the most likely actions are in the last table",
+        "noise on" + _deterministic_text(results, tier),
         f"- reward: {first.get('reward_convention', '')}",
         "- the paper trained MADDPG for 60,000 episodes; ours is parameter-shared PPO with "
         "one set of hyperparameters for all representations: " + _ppo_text(tier.ppo),
@@ -616,10 +632,12 @@ def _vmpe_body(
         "",
         *(claims(results, reference) or ["- no comparable runs"]),
         "",
-        "## Table I layout, most likely actions (deterministic evaluation), ours / paper",
-        "",
-        table1(results, None, metric="final_metric_deterministic"),
-        "",
+        *_deterministic_section(
+            results,
+            tier,
+            "## Table I layout, most likely actions (deterministic evaluation), ours / paper",
+            lambda played: table1(played, None, metric="final_metric_deterministic"),
+        ),
         "![training curves](curves.png)",
         "",
     ]
@@ -634,8 +652,7 @@ def _football_body(
         f"evaluation episodes every {tier.eval_every_episodes} training episodes (the paper's "
         "schedule); final metric = the best evaluation's mean score difference (the paper's "
         "absolute metric); ± = std over seeds",
-        "- evaluation: actions sampled from the policy; the same episodes with the most likely "
-        "actions are in the last table",
+        "- evaluation: actions sampled from the policy" + _deterministic_text(results, tier),
         f"- reward: {first.get('reward_convention', '')}",
         "- images: the CNN and the detector see the super mini-map drawn as an RGB image "
         "(docs/football.md); the paper's CNN saw rendered frames, and its detector was a YOLOv3",
@@ -657,13 +674,60 @@ def _football_body(
         "",
         *(football_claims(results, reference) or ["- no comparable runs"]),
         "",
-        "## Most likely actions (deterministic evaluation): the best evaluation, ours / paper",
-        "",
-        table3(results, None, metric="final_metric_deterministic"),
-        "",
+        *_deterministic_section(
+            results,
+            tier,
+            "## Most likely actions (deterministic evaluation): the best evaluation, ours / paper",
+            lambda played: table3(played, None, metric="final_metric_deterministic"),
+        ),
         "![training curves](curves.png)",
         "",
     ]
+
+
+def _deterministic_text(results: list[dict[str, Any]], tier: Tier) -> str:
+    """How the report's runs played the most likely actions, after the evaluation bullet's
+    first clause (before any run has finished: how the tier's runs play them)."""
+    played = sum(played_deterministic(r) for r in results)
+    if (results and played == len(results)) or (not results and tier.eval_deterministic):
+        return "; the same episodes with the most likely actions are in the last table"
+    if not played:
+        return (
+            ", one pass (the runs did not play the most likely actions: `eval_deterministic` "
+            "off, as in the paper's GFootball protocol)"
+        )
+    return (
+        f"; {played} of the {len(results)} runs also played the same episodes with the most "
+        f"likely actions, in the last table"
+    )
+
+
+def _deterministic_section(
+    results: list[dict[str, Any]],
+    tier: Tier,
+    heading: str,
+    table: Callable[[list[dict[str, Any]]], str],
+) -> list[str]:
+    """The report's table of the most likely actions (``table`` of the runs that played them),
+    or a line saying that no run recorded them (nor will, before any run of a tier without
+    them has finished)."""
+    played = [r for r in results if played_deterministic(r)]
+    if not played and (results or not tier.eval_deterministic):
+        return [
+            heading,
+            "",
+            "Not recorded: the runs play their evaluations with sampled actions only "
+            "(`eval_deterministic` off, `--no-eval-deterministic`).",
+            "",
+        ]
+    lines = [heading, "", table(played), ""]
+    if len(played) < len(results):
+        lines += [
+            f"Not in this table: {len(results) - len(played)} of the {len(results)} runs, which "
+            f"played sampled actions only.",
+            "",
+        ]
+    return lines
 
 
 def _counts(values: Any) -> str:
