@@ -5,7 +5,8 @@ Example::
     python -m baselines.main_job --out runs/main
 
 Steps: (1) ``baselines.train`` with ``--repr tracklets --arch gcn`` on ``navigation`` N=3 for a
-fixed agent-step budget (``--timesteps``; the same command gives the same scores on any machine;
+fixed agent-step budget (``--timesteps``; the scores do not depend on the machine's speed, and
+the same command gives them bit for bit with the same update threads and CPU type;
 ``--minutes`` can cap the wall time instead); (2) evaluation of the trained team and of a
 uniformly random policy on the same episodes; (3) ``curve.png``, the learning curve with the
 random policy's level; (4) ``trained.gif`` and ``random.gif``, one episode each, the tracks and
