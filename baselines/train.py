@@ -243,7 +243,11 @@ def prepare_run_dir(args: TrainArgs, resume: bool) -> Path:
 
 
 def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
-    """Train, evaluate by the protocol, checkpoint, and write the results; return them."""
+    """Train, evaluate by the protocol, checkpoint, and write the results; return them.
+
+    The SB3 engine sets this process's allocator to keep freed memory
+    (``baselines.allocator.keep_freed_memory``, for the update's speed): the process does not
+    give memory back to the system after the run."""
     check_args(args)
     if args.engine == "rllib":
         from baselines.rllib_engine import run as run_rllib  # a clear error without the extra
