@@ -75,6 +75,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any, ClassVar
 
+import cv2
 import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
@@ -175,7 +176,11 @@ def draw_smm(
     body = classes != ball_class if small_ball else np.ones(classes.shape, bool)
     grid[cells[body, 1], cells[body, 0]] = classes[body]  # numpy: the last write wins
     visible = grid[cells[:, 1], cells[:, 0]] == classes
-    image = colours[np.repeat(np.repeat(grid, scale, axis=0), scale, axis=1)]
+    # Colour the 72 x 96 cells, then enlarge them: 1.4 -> 0.3 ms a frame (indexing every pixel).
+    cells_rgb = colours[grid]
+    image = cv2.resize(
+        cells_rgb, (SMM_WIDTH * scale, SMM_HEIGHT * scale), interpolation=cv2.INTER_NEAREST_EXACT
+    )
     if small_ball:
         lo, hi = (scale - 1) // 2, scale // 2 + 1
         for col, row in cells[~body]:
