@@ -2,12 +2,17 @@
 
 Run: ``.venv/bin/python scripts/push_scripted_policy.py [--episodes 100] [--agents 3]``.
 
-A hand-written policy that sees the true positions: each agent heads for the point just behind
-the ball (on the far side from the target), going around the ball when it is on the wrong side,
-and pushes towards the target once it is there. It and a uniformly random policy play the same
-episodes (``reset(seed=e)`` for ``e`` in ``0 .. episodes - 1``). Printed: the episode reward in
-the paper's convention (the team reward summed over the episode's steps and over the N agents), mean
-and std over episodes, and the ball's distance to the target at the start and at the end.
+``scripted``: a hand-written policy that sees the true positions. Each agent heads for the point
+just behind the ball (on the far side from the target), going around the ball when it is on the
+wrong side, and pushes towards the target once it is there. ``tracklets``: the same pusher, each
+agent reading its own, the ball's and the target's positions from its semantic-tracklet
+observation (the latest frame of its nodes, as ``baselines`` trains on:
+``SemanticTrackletWrapper(k=6, history=4)`` on the rendered image), mapped back to the world by
+the camera; it shows whether the tracklets hold what the task needs. These and a uniformly random
+policy play the same episodes (``reset(seed=e)`` for ``e`` in ``0 .. episodes - 1``). Printed:
+the episode reward in the paper's convention (the team reward summed over the episode's steps and
+over the N agents), mean and std over episodes, and the ball's distance to the target at the
+start and at the end.
 """
 
 from __future__ import annotations
@@ -20,6 +25,10 @@ from baselines.evaluation import paper_reward
 from vmpe import cooperative_push_v1
 from vmpe.cooperative_push_v1 import BALL_RADIUS
 from vmpe.physics import DISCRETE_DIRECTIONS
+from vmpe.render import Camera
+from wrappers import SemanticTrackletWrapper
+
+POLICIES = ("scripted", "tracklets", "random")
 
 
 def pusher_actions(pos: np.ndarray, n: int, agent_radius: float) -> list[int]:
@@ -46,23 +55,54 @@ def pusher_actions(pos: np.ndarray, n: int, agent_radius: float) -> list[int]:
     return actions
 
 
+def tracklet_position(
+    nodes: np.ndarray, mask: np.ndarray, role: int, x: int, camera: Camera
+) -> np.ndarray:
+    """World ``(x, y)`` of the first real node whose role column ``role`` is set (``nan`` if
+    none), from its scaled pixel coordinates in columns ``x`` and ``x + 1``."""
+    for node, real in zip(nodes, mask, strict=True):
+        if real > 0.5 and node[role] > 0.5:
+            half = 2.0 * camera.scale
+            return np.array(
+                [node[x] * (camera.width - 1) / half, -node[x + 1] * (camera.height - 1) / half]
+            )
+    return np.full(2, np.nan)
+
+
+def tracklet_actions(obs: dict, env: SemanticTrackletWrapper, n: int, radius: float) -> list[int]:
+    """The scripted pushers' actions, each agent from the latest frame of its own nodes."""
+    names = env.feature_names()
+    x = names.index("x@t-0")
+    actions = []
+    for i, agent in enumerate(env.possible_agents):
+        nodes, mask = obs[agent]["nodes"], obs[agent]["mask"]
+        pos = np.zeros((n + 2, 2))
+        for row, role in ((i, "self"), (n, "ball"), (n + 1, "target")):
+            column = names.index(f"{role}@t-0")
+            pos[row] = tracklet_position(nodes, mask, column, x, env.unwrapped.camera)
+        actions.append(0 if np.isnan(pos).any() else pusher_actions(pos, n, radius)[i])
+    return actions
+
+
 def play(policy: str, episodes: int, agents: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Paper-convention episode rewards and the ball's start and end distances to the target."""
-    env = cooperative_push_v1.parallel_env(N=agents)
+    env = SemanticTrackletWrapper(cooperative_push_v1.parallel_env(N=agents), k=6, history=4)
     core = env.unwrapped.core
     radius = core.scenario.agent_radius
     rng = np.random.default_rng(0)
     rewards, start, end = [], [], []
     for episode in range(episodes):
-        env.reset(seed=episode)
+        obs, _ = env.reset(seed=episode)
         start.append(np.linalg.norm(core.pos[0, agents] - core.pos[0, agents + 1]))
         total = 0.0
         while env.agents:
             if policy == "scripted":
                 chosen = pusher_actions(core.pos[0], agents, radius)
+            elif policy == "tracklets":
+                chosen = tracklet_actions(obs, env, agents, radius)
             else:
                 chosen = rng.integers(5, size=agents).tolist()
-            _, reward, *_ = env.step(dict(zip(env.agents, chosen, strict=True)))
+            obs, reward, *_ = env.step(dict(zip(env.agents, chosen, strict=True)))
             total += reward[env.possible_agents[0]]
         end.append(np.linalg.norm(core.pos[0, agents] - core.pos[0, agents + 1]))
         rewards.append(paper_reward(total, agents))
@@ -78,7 +118,7 @@ def main() -> None:
     print(f"cooperative_push_v1 N={args.agents}, {args.episodes} episodes (seeds 0..)")
     print("| policy | episode reward (paper convention) | ball to target: start -> end |")
     print("|---|---:|---:|")
-    for policy in ("scripted", "random"):
+    for policy in POLICIES:
         rewards, start, end = play(policy, args.episodes, args.agents)
         print(
             f"| {policy} | {rewards.mean():.1f} ± {rewards.std():.1f} "

@@ -62,15 +62,19 @@ def test_dropout_tracking_benchmark_measures_what_dropping_costs() -> None:
 
 
 def test_a_scripted_pusher_beats_random_on_push() -> None:
-    """Push is solvable: the scripted pusher moves the ball and beats random actions."""
+    """Push is solvable: the scripted pusher moves the ball and beats random actions, from the
+    true positions and from each agent's tracklet observation alike."""
     rows = {
         r[0]: r[1:]
         for r in table_rows(run_script("scripts/push_scripted_policy.py", "--episodes", "20"))
     }
-    scripted, random = (float(rows[p][0].split(" ± ")[0]) for p in ("scripted", "random"))
-    start, end = (float(v) for v in rows["scripted"][1].split(" -> "))
-    assert scripted > random + 5.0, rows
-    assert end < start - 0.2, rows  # the ball gets closer to the target
+    assert list(rows) == ["scripted", "tracklets", "random"], rows
+    random = float(rows["random"][0].split(" ± ")[0])
+    for policy in ("scripted", "tracklets"):  # true positions, and read from the tracklets
+        score = float(rows[policy][0].split(" ± ")[0])
+        start, end = (float(v) for v in rows[policy][1].split(" -> "))
+        assert score > random + 5.0, rows
+        assert end < start - 0.2, rows  # the ball gets closer to the target
 
 
 def test_entity_speed_benchmark_prints_every_task() -> None:
