@@ -1,0 +1,97 @@
+"""The PPO update's own cost per representation, and the floor it puts under a results table.
+
+    python benchmarks/update_cost.py [--agents 3] [--repeats 3] [--threads 0]
+
+For each baseline and State+MLP, the model and training env of ``baselines.train``
+(navigation, the shared ``PPOConfig``) collect a rollout and ``PPO.train()`` (4 epochs x 4
+minibatches over it) is timed on it, ``--repeats`` times after one to warm up. Printed per
+baseline: the median seconds per update, the update's milliseconds per 1,000 agent-steps, the
+training rate the update alone allows (a free rollout), and the hours its update alone needs for
+its row of the issue's full Table I (6 columns x 3 seeds x 1M agent-steps = 18M agent-steps). A
+table cannot train faster than the sum of those hours on this machine, with these networks and
+this ``PPOConfig``, however cheap the rollout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+
+import torch
+from stable_baselines3.common.callbacks import CallbackList
+from stable_baselines3.common.utils import configure_logger
+from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+from baselines.allocator import keep_freed_memory
+from baselines.config import PAIRS, TrainArgs, available_cores
+from baselines.envs import make_task_vec_env
+from baselines.policies import make_model
+
+TABLE_AGENT_STEPS = 6 * 3 * 1_000_000  # one row of the full Table I: 6 columns x 3 seeds x 1M
+
+
+def update_seconds(repr_: str, arch: str, agents: int, repeats: int) -> list[float]:
+    """Seconds of each of ``repeats`` updates over one collected rollout of ``repr_ + arch``."""
+    with tempfile.TemporaryDirectory() as tmp:
+        args = TrainArgs(
+            task="navigation", agents=agents, repr=repr_, arch=arch, seed=0, out=f"{tmp}/run"
+        )
+        kwargs = args.env_kwargs()
+        venv = VecNormalize(
+            VecMonitor(make_task_vec_env(num_arenas=args.ppo.num_arenas, seed=0, **kwargs)),
+            norm_obs=False,
+            norm_reward=True,
+            gamma=args.ppo.gamma,
+        )
+        model = make_model(arch, venv, args.ppo, 0, device="cpu")
+        rollout = args.ppo.num_arenas * agents * args.ppo.n_steps
+        model._setup_learn(rollout, None)
+        model.set_logger(configure_logger(0, None, "", False))
+        callback = model._init_callback(CallbackList([]))
+        times = []
+        for _ in range(repeats + 1):  # the first one warms up
+            model.collect_rollouts(model.env, callback, model.rollout_buffer, model.n_steps)
+            start = time.perf_counter()
+            model.train()
+            times.append(time.perf_counter() - start)
+        venv.close()
+    return times[1:]
+
+
+def main() -> None:
+    """Print the table."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--agents", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--threads", type=int, default=0, help="torch threads (0: every core)")
+    ns = parser.parse_args()
+    threads = ns.threads or available_cores()
+    keep_freed_memory()  # as baselines.train.run does
+    torch.set_num_threads(threads)
+    rollout = TrainArgs().ppo.num_arenas * ns.agents * TrainArgs().ppo.n_steps
+    print(
+        f"# PPO update over one rollout ({rollout:,} agent-steps, 4 epochs x 4 minibatches), "
+        f"navigation N={ns.agents}, {threads} torch thread(s), median of {ns.repeats}"
+    )
+    print(
+        "| baseline | s per update | ms per 1,000 agent-steps | agent-steps/s with a free "
+        "rollout | h for 18M agent-steps (its Table I row) |"
+    )
+    print("|---|---:|---:|---:|---:|")
+    total = 0.0
+    for (repr_, arch), baseline in PAIRS.items():
+        seconds = statistics.median(update_seconds(repr_, arch, ns.agents, ns.repeats))
+        per_step = seconds / rollout
+        hours = per_step * TABLE_AGENT_STEPS / 3600
+        total += hours
+        print(
+            f"| {baseline} | {seconds:.2f} | {per_step * 1e6:,.0f} | {1 / per_step:,.0f} "
+            f"| {hours:.1f} |"
+        )
+    print(f"| the full Table I's updates | | | | {total:.1f} |")
+
+
+if __name__ == "__main__":
+    main()
