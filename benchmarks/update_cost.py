@@ -1,6 +1,6 @@
 """The PPO update's own cost per representation, and the floor it puts under a results table.
 
-    python benchmarks/update_cost.py [--agents 3] [--repeats 3] [--threads 0]
+    python benchmarks/update_cost.py [--agents 3] [--repeats 3] [--threads 0] [--baselines ...]
 
 For each baseline and State+MLP, the model and training env of ``baselines.train``
 (navigation, the shared ``PPOConfig``) collect a rollout and ``PPO.train()`` (4 epochs x 4
@@ -66,6 +66,14 @@ def main() -> None:
     parser.add_argument("--agents", type=int, default=3)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--threads", type=int, default=0, help="torch threads (0: every core)")
+    parser.add_argument(
+        "--baselines",
+        nargs="+",
+        choices=list(PAIRS.values()),
+        default=list(PAIRS.values()),
+        metavar="NAME",
+        help=f"only these (of {', '.join(PAIRS.values())})",
+    )
     ns = parser.parse_args()
     threads = ns.threads or available_cores()
     keep_freed_memory()  # as baselines.train.run does
@@ -82,6 +90,8 @@ def main() -> None:
     print("|---|---:|---:|---:|---:|")
     total = 0.0
     for (repr_, arch), baseline in PAIRS.items():
+        if baseline not in ns.baselines:
+            continue
         seconds = statistics.median(update_seconds(repr_, arch, ns.agents, ns.repeats))
         per_step = seconds / rollout
         hours = per_step * TABLE_AGENT_STEPS / 3600
@@ -90,7 +100,8 @@ def main() -> None:
             f"| {baseline} | {seconds:.2f} | {per_step * 1e6:,.0f} | {1 / per_step:,.0f} "
             f"| {hours:.1f} |"
         )
-    print(f"| the full Table I's updates | | | | {total:.1f} |")
+    if len(ns.baselines) == len(PAIRS):
+        print(f"| the full Table I's updates | | | | {total:.1f} |")
 
 
 if __name__ == "__main__":

@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -142,3 +144,16 @@ def test_training_ab_benchmark_prints_every_run() -> None:
     rate, cpu = rows[0][1].split(" / ")
     assert float(rate.replace(",", "")) > 0 and float(cpu) > 0
     assert rows[1][2].endswith("x)")  # the second checkout against the first
+
+
+def test_update_cost_benchmark_prints_a_row_per_chosen_baseline() -> None:
+    out = run_script(
+        "benchmarks/update_cost.py", "--repeats", "1", "--baselines", "State+MLP", "Tracklets+GCN"
+    )
+    rows = table_rows(out)
+    assert [r[0] for r in rows] == ["Tracklets+GCN", "State+MLP"], out
+    for _, seconds, per_1000, rate, hours in rows:
+        per_step = float(seconds) / 2400  # 32 arenas x 3 agents x 25 steps
+        assert float(per_1000.replace(",", "")) == pytest.approx(per_step * 1e6, rel=0.05)
+        assert float(rate.replace(",", "")) == pytest.approx(1 / per_step, rel=0.05)
+        assert float(hours) == pytest.approx(per_step * 18e6 / 3600, rel=0.05, abs=0.06)
