@@ -157,3 +157,19 @@ def test_update_cost_benchmark_prints_a_row_per_chosen_baseline() -> None:
         assert float(per_1000.replace(",", "")) == pytest.approx(per_step * 1e6, rel=0.05)
         assert float(rate.replace(",", "")) == pytest.approx(1 / per_step, rel=0.05)
         assert float(hours) == pytest.approx(per_step * 18e6 / 3600, rel=0.05, abs=0.06)
+
+
+def test_push_imitation_prints_each_network_beside_the_pusher_and_random() -> None:
+    out = run_script(
+        "scripts/push_imitation.py", "--episodes", "4", "--epochs", "1", "--test-episodes", "2"
+    )
+    rows = {r[0]: r[1:] for r in table_rows(out)}
+    assert list(rows) == [
+        "scripted pusher",
+        "Tracklets+GCN imitation",
+        "Tracklets+MLP imitation",
+        "State+MLP imitation",
+        "random",
+    ], out
+    for name in ("Tracklets+GCN imitation", "Tracklets+MLP imitation", "State+MLP imitation"):
+        assert all(0.0 <= float(v) <= 1.0 for v in rows[name][:2]), out
