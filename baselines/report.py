@@ -46,6 +46,13 @@ def seed_stats(runs: list[dict[str, Any]], metric: str = "final_metric") -> tupl
     return float(finals.mean()), float(finals.std())
 
 
+def few_seeds(*groups: list[dict[str, Any]]) -> str:
+    """``""``, or a note for a check when one of its groups has fewer than two seeds: its
+    ``±`` is then 0, and no spread can back the verdict yet."""
+    fewest = min(len(g) for g in groups)
+    return "" if fewest >= 2 else f"; {fewest} seed only: no spread yet"
+
+
 def played_deterministic(result: dict[str, Any]) -> bool:
     """Whether a run also played its evaluations with the most likely actions
     (``TrainArgs.eval_deterministic``; every run recorded before the option existed did): its
@@ -166,7 +173,7 @@ def claims(results: list[dict[str, Any]], reference: Reference | None = None) ->
                 out.append(
                     f"- {task} N={n}: {name} beats the random policy by more than the seed "
                     f"spread: {verdict} ({b_mean:.1f} ± {b_std:.1f} vs {r_mean:.1f} ± "
-                    f"{r_std:.1f}, gap {gap:+.1f})"
+                    f"{r_std:.1f}, gap {gap:+.1f}{few_seeds(runs)})"
                 )
         for other in ("None+CNN", "Segmentation+CNN", "Tracklets+MLP"):
             runs = groups.get((other, task, n, 0.0))
@@ -182,7 +189,8 @@ def claims(results: list[dict[str, Any]], reference: Reference | None = None) ->
                 claim = f"GCN beats {other} by more than the seed spread"
             out.append(
                 f"- {task} N={n}: {claim}: {verdict} (GCN {g_mean:.1f} ± {g_std:.1f}, "
-                f"{other} {o_mean:.1f} ± {o_std:.1f}, gap {gap:+.1f}, spread {spread:.1f})"
+                f"{other} {o_mean:.1f} ± {o_std:.1f}, gap {gap:+.1f}, spread {spread:.1f}"
+                f"{few_seeds(gcn, runs)})"
             )
     return out
 
@@ -200,7 +208,8 @@ def football_claims(results: list[dict[str, Any]], reference: Reference | None =
             verdict = "holds" if g - c > max(gs, cs) else "does NOT hold"
             out.append(
                 f"- {TASK_TITLES[task]} N={n}: GCN beats None+CNN by more than the seed spread "
-                f"(best evaluation): {verdict} (GCN {g:.2f} ± {gs:.2f}, CNN {c:.2f} ± {cs:.2f})"
+                f"(best evaluation): {verdict} (GCN {g:.2f} ± {gs:.2f}, CNN {c:.2f} ± {cs:.2f}"
+                f"{few_seeds(gcn, cnn)})"
             )
         if not reference or (task, n) not in reference:
             continue
@@ -213,7 +222,7 @@ def football_claims(results: list[dict[str, Any]], reference: Reference | None =
             out.append(
                 f"- {TASK_TITLES[task]} N={n}: {name} beats the random policy by more than the "
                 f"seed spread (mean of the last ten evaluations): {verdict} ({m:.2f} ± {sd:.2f} "
-                f"vs {r_mean:.2f} ± {r_std:.2f})"
+                f"vs {r_mean:.2f} ± {r_std:.2f}{few_seeds(runs)})"
             )
     return out
 

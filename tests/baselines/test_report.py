@@ -51,3 +51,11 @@ def test_football_claims_compare_gcn_cnn_and_random_with_the_numbers() -> None:
     assert claims[2].endswith(": yes (0.15 ± 0.08 vs 0.05 ± 0.01)")
     weak = [r | {"final_metric_last_ten": 0.06} for r in RECORDS if r["baseline"] == "None+CNN"]
     assert football_claims(weak, RANDOM)[0].endswith(": no (0.06 ± 0.00 vs 0.05 ± 0.01)")
+
+
+def test_a_check_on_one_seed_says_that_no_spread_backs_it() -> None:
+    one_seed = [r for r in RECORDS if r["seed"] == 0]
+    claims = football_claims(one_seed, RANDOM)
+    assert claims[0].endswith("(GCN 0.80 ± 0.00, CNN 0.10 ± 0.00; 1 seed only: no spread yet)")
+    assert all(c.endswith("; 1 seed only: no spread yet)") for c in claims), claims
+    assert not any("seed only" in c for c in football_claims(RECORDS, RANDOM))
