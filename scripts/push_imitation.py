@@ -7,7 +7,7 @@ PPO from tracklets stays at random level on cooperative push N = 3 where PPO fro
 vectors learns (docs/results/paper/README.md). This separates the network from the learning:
 the hand-written pusher of ``scripts/push_scripted_policy.py`` (true positions) plays
 ``--episodes`` training episodes (seeds 0 ..); each agent's tracklet observation
-(``SemanticTrackletWrapper(k=6, history=4)``, as the baselines train on) and state vector are
+(``push_scripted_policy.make_env``, as the baselines train on) and state vector are
 recorded with the pusher's action. The baselines' feature networks (``TrackletGCN``,
 ``TrackletMLP`` on the tracklets; ``VectorMLP`` on the state vectors; 128 x 128, one linear
 action head) are fitted to those actions by cross-entropy (Adam, lr 1e-3, minibatches of 256),
@@ -28,23 +28,17 @@ from collections.abc import Callable
 import numpy as np
 import torch
 from gymnasium import spaces
-from push_scripted_policy import pusher_actions
+from push_scripted_policy import make_env, pusher_actions
 from torch import nn
 
 from baselines.evaluation import paper_reward
 from baselines.networks import TrackletGCN, TrackletMLP, VectorMLP
-from vmpe import cooperative_push_v1
 from wrappers import SemanticTrackletWrapper
 
 HELD_OUT_SEED = 10_000
 
 Observation = tuple[np.ndarray, np.ndarray, np.ndarray]  # nodes, mask, state of every agent
 Chooser = Callable[[Observation], list[int]]
-
-
-def make_env(agents: int) -> SemanticTrackletWrapper:
-    """The tracklet wrapper over push with the baselines' ``k`` and ``history``."""
-    return SemanticTrackletWrapper(cooperative_push_v1.parallel_env(N=agents), k=6, history=4)
 
 
 def observe(env: SemanticTrackletWrapper, obs: dict) -> Observation:

@@ -6,13 +6,13 @@ Run: ``.venv/bin/python scripts/push_scripted_policy.py [--episodes 100] [--agen
 just behind the ball (on the far side from the target), going around the ball when it is on the
 wrong side, and pushes towards the target once it is there. ``tracklets``: the same pusher, each
 agent reading its own, the ball's and the target's positions from its semantic-tracklet
-observation (the latest frame of its nodes, as ``baselines`` trains on:
-``SemanticTrackletWrapper(k=6, history=4)`` on the rendered image), mapped back to the world by
-the camera; it shows whether the tracklets hold what the task needs. These and a uniformly random
-policy play the same episodes (``reset(seed=e)`` for ``e`` in ``0 .. episodes - 1``). Printed:
-the episode reward in the paper's convention (the team reward summed over the episode's steps and
-over the N agents), mean and std over episodes, and the ball's distance to the target at the
-start and at the end.
+observation (the latest frame of its nodes, as ``baselines`` trains on: ``make_env``, the ``k``
+and ``history`` of ``PPOConfig``, on the rendered image), mapped back to the world by the camera;
+it shows whether the tracklets hold what the task needs. These and a uniformly random policy play
+the same episodes (``reset(seed=e)`` for ``e`` in ``0 .. episodes - 1``). Printed: the episode
+reward in the paper's convention (the team reward summed over the episode's steps and over the N
+agents), mean and std over episodes, and the ball's distance to the target at the start and at
+the end.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ import argparse
 
 import numpy as np
 
+from baselines.config import PPOConfig
 from baselines.evaluation import paper_reward
 from vmpe import cooperative_push_v1
 from vmpe.cooperative_push_v1 import BALL_RADIUS
@@ -84,9 +85,17 @@ def tracklet_actions(obs: dict, env: SemanticTrackletWrapper, n: int, radius: fl
     return actions
 
 
+def make_env(agents: int) -> SemanticTrackletWrapper:
+    """Push with the tracklet wrapper at the baselines' ``k`` and ``history`` (``PPOConfig``)."""
+    ppo = PPOConfig()
+    return SemanticTrackletWrapper(
+        cooperative_push_v1.parallel_env(N=agents), k=ppo.k, history=ppo.history
+    )
+
+
 def play(policy: str, episodes: int, agents: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Paper-convention episode rewards and the ball's start and end distances to the target."""
-    env = SemanticTrackletWrapper(cooperative_push_v1.parallel_env(N=agents), k=6, history=4)
+    env = make_env(agents)
     core = env.unwrapped.core
     radius = core.scenario.agent_radius
     rng = np.random.default_rng(0)
