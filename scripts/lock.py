@@ -6,6 +6,9 @@
 - ``requirements/lock-rllib.txt`` (``.venv-rllib``, ``bash scripts/setup.sh --rllib``): the same
   with the extras ``test``, ``baselines`` and ``rllib``. Ray pins a gymnasium older than the
   main lock's, so the RLlib engine cannot share the main venv.
+- ``requirements/lock-football.txt`` (``.venv-football``, ``bash scripts/setup_football.sh``):
+  the main lock's extras plus ``football``, constrained to the main lock's versions, so the
+  football venv is the main one plus gym (gfootball itself comes from a wheel the script builds).
 
 Each lock's first line records a digest of its own inputs (the extras it is made from, not the
 others), so a change to pyproject.toml's dependencies without a refreshed lock is caught by
@@ -13,8 +16,8 @@ others), so a change to pyproject.toml's dependencies without a refreshed lock i
 
 Usage::
 
-    python scripts/lock.py                # re-resolve today's releases and rewrite both locks
-    python scripts/lock.py --only rllib   # rewrite one lock (main or rllib)
+    python scripts/lock.py                # re-resolve today's releases and rewrite every lock
+    python scripts/lock.py --only rllib   # rewrite one lock (main, rllib or football)
     python scripts/lock.py --check        # exit 1 if the inputs changed since a lock was made
 
 The library's own requirements stay ranges; only set-up and CI are pinned.
@@ -43,21 +46,29 @@ DIGEST_PREFIX = "# inputs-sha256: "
 
 @dataclass(frozen=True)
 class Lock:
-    """One lock: its file and the extras of pyproject.toml it is resolved from."""
+    """One lock: its file, the extras of pyproject.toml it is resolved from, and the locks whose
+    versions it keeps (``constraints``)."""
 
     name: str
     path: Path
     extras: tuple[str, ...]
+    constraints: tuple[Path, ...] = ()
 
 
 MAIN = Lock("main", ROOT / "requirements" / "lock.txt", ("test", "baselines", "bench", "human"))
 RLLIB = Lock("rllib", ROOT / "requirements" / "lock-rllib.txt", ("test", "baselines", "rllib"))
-LOCKS = {lock.name: lock for lock in (MAIN, RLLIB)}
+FOOTBALL = Lock(
+    "football",
+    ROOT / "requirements" / "lock-football.txt",
+    (*MAIN.extras, "football"),
+    constraints=(MAIN.path,),
+)
+LOCKS = {lock.name: lock for lock in (MAIN, FOOTBALL, RLLIB)}
 
 
 def inputs_digest(lock: Lock = MAIN) -> str:
-    """SHA-256 of what ``lock`` is resolved from: the dependencies, its extras' tables and the
-    torch pin (another lock's extras do not change it)."""
+    """SHA-256 of what ``lock`` is resolved from: the dependencies, its extras' tables, the
+    torch pin and its constraint locks (another lock's extras do not change it)."""
     project = tomllib.loads(PYPROJECT.read_text())["project"]
     optional = project.get("optional-dependencies", {})
     inputs = {
@@ -70,6 +81,8 @@ def inputs_digest(lock: Lock = MAIN) -> str:
             if line.strip() and not line.startswith("#")
         ],
     }
+    if lock.constraints:  # absent otherwise, so that adding the key left older digests valid
+        inputs["constraints"] = [path.read_text() for path in lock.constraints]
     return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
 
 
@@ -108,6 +121,7 @@ def refresh(lock: Lock = MAIN) -> None:
             "--upgrade",
             "--allow-unsafe",  # pins pip and setuptools too
             *extras,
+            *(f"--constraint={path.relative_to(ROOT)}" for path in lock.constraints),
             f"--output-file={lock.path.relative_to(ROOT)}",
             "pyproject.toml",
             str(TORCH_IN.relative_to(ROOT)),
@@ -120,7 +134,7 @@ def refresh(lock: Lock = MAIN) -> None:
     print(f"wrote {lock.path.relative_to(ROOT)}")
 
 
-def check(locks: tuple[Lock, ...] = (MAIN, RLLIB)) -> int:
+def check(locks: tuple[Lock, ...] = tuple(LOCKS.values())) -> int:
     """0 if every lock was made from the current inputs, else 1 with what to run."""
     status = 0
     for lock in locks:

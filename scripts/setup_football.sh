@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
 # Creates or updates a venv (default ./.venv-football) for the GFootball adapter (football/):
-# the main lock (requirements/lock.txt), vmpe editable, and Google Research Football 2.10.2
-# with the runtime packages it needs beyond the main lock, pinned below.
+# requirements/lock-football.txt (the main lock plus the `football` extra: gym and the other
+# Python packages gfootball needs at run time), vmpe editable, and Google Research Football
+# 2.10.2.
 #
 # - apt: the SDL2/Boost/GL libraries gfootball builds and runs against (only missing ones are
 #   installed; as root, or through sudo).
 # - gfootball has no wheel on PyPI: its sdist builds a C++ engine (about 13 min on 2 cores).
 #   The wheel built once is cached under ${XDG_CACHE_HOME:-~/.cache}/vmpe/wheels, so a second
 #   set-up, in any venv of the same Python, installs it in seconds.
-# - Not an extra of pyproject.toml: gfootball declares pygame and opencv-python, which clash with
-#   the main lock's pygame-ce and opencv-python-headless (same import names). It is installed
-#   with --no-deps on top of the main lock; pygame-ce and the headless OpenCV serve it.
-#   pip check below allows exactly those two unmet declarations.
+# - gfootball is not in the extra: it declares pygame and opencv-python, which clash with the
+#   main lock's pygame-ce and opencv-python-headless (same import names). It is installed with
+#   --no-deps on top of the lock; pygame-ce and the headless OpenCV serve it. pip check below
+#   allows exactly those two unmet declarations.
 # - Its own venv, not .venv: scripts/setup.sh's pip check would fail on those declarations, and
 #   gym (old OpenAI gym, which gfootball imports) stays out of the main venv.
 #
@@ -21,9 +22,8 @@ cd "$(dirname "$0")/.."
 PYTHON="${PYTHON:-python3}"
 VENV="${1:-.venv-football}"
 GFOOTBALL_VERSION=2.10.2
-# gfootball's runtime needs beyond the main lock (gym 0.26.2 works with numpy 2.x; the
-# build runs `python3 -c 'import psutil'` and needs wheel to make a wheel).
-PINS=(gym==0.26.2 gym-notices==0.1.0 psutil==7.2.2 six==1.17.0 wheel==0.48.0)
+# The wheel build runs `python3 -c 'import psutil'` (in the lock) and needs wheel.
+BUILD_PINS=(wheel==0.48.0)
 APT_PACKAGES=(
   libsdl2-dev libsdl2-image-dev libsdl2-ttf-dev libsdl2-gfx-dev
   libboost-python-dev libboost-thread-dev libboost-system-dev libboost-filesystem-dev
@@ -46,8 +46,7 @@ fi
 
 [ -x "$VENV/bin/python" ] || "$PYTHON" -m venv "$VENV"
 PY="$VENV/bin/python"
-"$PY" -m pip install --quiet -r requirements/lock.txt
-"$PY" -m pip install --quiet "${PINS[@]}"
+"$PY" -m pip install --quiet -r requirements/lock-football.txt "${BUILD_PINS[@]}"
 "$PY" -m pip install --quiet --no-deps -e .
 
 tag="$("$PY" -c 'import sys; print(f"cp{sys.version_info[0]}{sys.version_info[1]}")')"

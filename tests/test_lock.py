@@ -53,7 +53,16 @@ def test_the_locks_cover_every_extra_and_only_rllibs_holds_ray() -> None:
 RLLIB_LOCK = "requirements/lock-rllib.txt"
 
 
-@pytest.mark.parametrize("name", ["main", "rllib"])
+def test_the_football_lock_is_the_main_lock_plus_gym() -> None:
+    main, football = locked_versions(), locked_versions(FOOTBALL_LOCK)
+    assert {name: football[name] for name in main} == main
+    assert "gym" in football and "gym" not in main
+
+
+FOOTBALL_LOCK = "requirements/lock-football.txt"
+
+
+@pytest.mark.parametrize("name", ["main", "rllib", "football"])
 def test_every_declared_requirement_is_pinned_within_its_range(name: str) -> None:
     spec = runpy.run_path(str(LOCK_SCRIPT))["LOCKS"][name]
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
