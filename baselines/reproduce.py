@@ -182,7 +182,7 @@ TIERS: dict[str, Tier] = {
         "football",
         cells=(("football_3v1", 3), ("football_pass_shoot", 2)),
         seeds=(0, 1, 2),
-        # Sized for about 5 h with --jobs 2 on the 2-core machine; measured nearer 9 h there
+        # Sized for about 5 h with --jobs 2 on the 2-core machine; as run, 4.8 h
         # (docs/football.md, "The `football` tier").
         timesteps=240_000,
         evaluations=8,  # about that many at 100 episodes apart; sets the checkpoints' spacing

@@ -17,6 +17,9 @@ untracked driver and the new records), with only ``ORDER`` changed:
 - ``37d77f3``: push N = 3, Tracklets+GCN (seeds 1, 2) then Tracklets+MLP, with ``jobs=2`` (two
   runs at a time, one torch thread each) and the loop under ``if __name__ == "__main__":``
   (the spawned workers import this file).
+- ``ed40ffc``: two processes at once, ``run_driver.py mlp`` (push N = 3 Tracklets+MLP seeds 1
+  and 2, then push N = 6 Tracklets+MLP) and ``run_driver.py gcn`` (push N = 6 Tracklets+GCN),
+  ``jobs=1`` each, as ``STREAMS`` below.
 """
 
 import dataclasses
@@ -28,15 +31,12 @@ from baselines.reproduce import TIERS, reproduce
 
 rp.available_cores = lambda: 1  # updates on one thread: the machine is shared (how, not what)
 
-ORDER = [
-    ("navigation", 3, "Tracklets+GCN"),
-    ("navigation", 3, "State+MLP"),
-    ("navigation", 3, "Tracklets+MLP"),
-    ("prey_predator", 3, "Tracklets+GCN"),
-    ("prey_predator", 3, "State+MLP"),
-    ("prey_predator", 3, "Tracklets+MLP"),
-]
-out = Path("docs/results/paper")
-for task, n, name in ORDER:
-    tier = dataclasses.replace(TIERS["paper"], cells=((task, n),), dropout_cells=())
-    reproduce(tier, out, jobs=1, log=sys.stdout, only=(name,))
+STREAMS = {
+    "mlp": [("push", 3, "Tracklets+MLP"), ("push", 6, "Tracklets+MLP")],
+    "gcn": [("push", 6, "Tracklets+GCN")],
+}
+if __name__ == "__main__":
+    out = Path("docs/results/paper")
+    for task, n, name in STREAMS[sys.argv[1]]:
+        tier = dataclasses.replace(TIERS["paper"], cells=((task, n),), dropout_cells=())
+        reproduce(tier, out, jobs=1, log=sys.stdout, only=(name,))
