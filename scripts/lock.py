@@ -63,6 +63,7 @@ FOOTBALL = Lock(
     (*MAIN.extras, "football"),
     constraints=(MAIN.path,),
 )
+# In refresh order: the football lock is resolved against the main lock as it is then.
 LOCKS = {lock.name: lock for lock in (MAIN, FOOTBALL, RLLIB)}
 
 
