@@ -13,8 +13,7 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from baselines.reproduce import TIERS, finished, plan
-from baselines.train import run
+from baselines.reproduce import TIERS, finished, plan, run_one, to_dict
 
 if __name__ == "__main__":
     out = Path("docs/results/paper")
@@ -27,7 +26,7 @@ if __name__ == "__main__":
     for args in runs:
         args = dataclasses.replace(args, threads=1, env_workers=1)
         if finished(args) is None:
-            r = run(args, resume=(Path(args.out) / "config.json").exists())
+            r = run_one(to_dict(args))  # resumes an interrupted run
             print(
                 f"{Path(args.out).name}: {r['final_metric']:.1f} ({r['wall_time_s']:.0f} s)",
                 flush=True,
