@@ -104,6 +104,22 @@ def test_the_readme_shows_the_paper_studys_table_as_rebuilt() -> None:
     )
 
 
+@pytest.mark.parametrize(
+    "heading",
+    [
+        "## Table II layout: Tracklets+GCN vs detection drop rate, ours / paper",
+        "## Table II layout, unseen frames blank: Tracklets+GCN vs drop rate, ours / paper",
+    ],
+)
+def test_the_readme_shows_the_paper_studys_table_ii_as_rebuilt(heading: str) -> None:
+    results = (REPO / "docs" / "results" / "paper" / "results.md").read_text()
+    table = table_block(results, heading)
+    assert table.count("\n") == 4, f"no three-row table under {heading!r} in results.md"
+    assert table in (REPO / "README.md").read_text(), (
+        f"README's copy of results.md's {heading!r} table differs: copy it over"
+    )
+
+
 def test_the_readme_shows_the_football_studys_table_as_rebuilt() -> None:
     results = (REPO / "docs" / "results" / "football" / "results.md").read_text()
     heading = "## Table III layout: the best evaluation's score difference, ours / paper"
