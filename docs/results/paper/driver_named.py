@@ -8,6 +8,12 @@ Run from the repository root of a clean worktree, with this file copied there as
 ``run_named.py``: ``SDL_VIDEODRIVER=dummy .venv/bin/python run_named.py NAME ...``. The records
 name the whole command. Used from 2026-12-18 (the third session of that day) at ``ed40ffc``,
 two processes at once with disjoint lists of names.
+
+The first Table II runs (navigation N = 3, ``--unseen keep``) name ``run_driver_drop.py``: the
+same loop over a fixed order, seed 0 at 10, 20 and 40 % first, then seed 1, then seed 2, and a
+second process with ``reverse`` from the other end. That is this file with the names in that
+order, e.g. ``run_named.py navigation_N3_tracklets_gcn_drop10_s0
+navigation_N3_tracklets_gcn_drop20_s0 ...``.
 """
 
 import dataclasses
