@@ -79,8 +79,8 @@ class Tier:
         cells: ``(task, N)`` pairs of Table I to run.
         seeds: seeds per cell.
         timesteps: agent-steps per run (the same for every representation).
-        task_timesteps: a task's own budget where it needs another (still the same for every
-            representation of that task).
+        cell_timesteps: a ``(task, N)`` cell's own budget where it needs another (still the
+            same for every representation of that cell, and for its Table II runs).
         evaluations: evaluations per run.
         eval_episodes: episodes per evaluation.
         dropout_cells: ``(task, N)`` pairs of the dropout study (Tracklets+GCN).
@@ -112,7 +112,7 @@ class Tier:
     dropout_unseen: tuple[str, ...] = ("keep", "blank")
     ppo: PPOConfig = field(default_factory=PPOConfig)
     references: bool = True
-    task_timesteps: dict[str, int] = field(default_factory=dict)
+    cell_timesteps: dict[tuple[str, int], int] = field(default_factory=dict)
     pairs: tuple[tuple[str, str], ...] | None = None
     eval_every_episodes: int = 0
     random_repeats: int = RANDOM_REPEATS
@@ -123,13 +123,13 @@ class Tier:
         """A GFootball tier (its report has the Table III layout)."""
         return any(is_football(task) for task, _ in self.cells)
 
-    def budget(self, task: str) -> int:
-        """Agent-steps per run of ``task``."""
-        return self.task_timesteps.get(task, self.timesteps)
+    def budget(self, task: str, n: int) -> int:
+        """Agent-steps per run of ``task`` with ``n`` agents."""
+        return self.cell_timesteps.get((task, n), self.timesteps)
 
     def budget_text(self) -> str:
         """The budgets in words, for the report."""
-        extra = "".join(f"; {t}: {b:,}" for t, b in sorted(self.task_timesteps.items()))
+        extra = "".join(f"; {t} N={n}: {b:,}" for (t, n), b in sorted(self.cell_timesteps.items()))
         return f"{self.timesteps:,} agent-steps per run{extra} (every representation alike)"
 
 
@@ -166,8 +166,10 @@ TIERS: dict[str, Tier] = {
         eval_episodes=20,
         dropout_cells=TABLE2_ROWS,
         # At 1M even State+MLP stays within a spread of random on push (its 50-step episodes
-        # give a third of the episodes); at 3M it clearly learns (docs/results/paper/README.md).
-        task_timesteps={"push": 3_000_000},
+        # give a third of the episodes); at 3M it clearly learns, but the tracklet rows only
+        # leave random after about 5M: N = 3 gets the paper's own budget, 60,000 episodes of
+        # 50 steps (docs/results/push_1m). N = 6 keeps 3M: nothing learns there up to 10M.
+        cell_timesteps={("push", 3): 9_000_000, ("push", 6): 3_000_000},
     ),
     "large": Tier(
         "large",
@@ -245,7 +247,7 @@ def _args(
         agents=n,
         repr=rep,
         arch=arch,
-        timesteps=tier.budget(task),
+        timesteps=tier.budget(task, n),
         seed=seed,
         out=str(out / "runs" / f"{name}_s{seed}"),
         drop_rate=rate,
