@@ -99,3 +99,23 @@ def test_before_any_run_the_report_says_what_the_tier_records(
     assert "runs finished: 0 of 2" in sampled and "one pass (the runs did not play" in sampled
     assert sampled.split(DETERMINISTIC_TABLE, 1)[1].split("\n\n")[1].startswith("Not recorded")
     assert "most likely actions are in the last table" in both and "Not recorded" not in both
+
+
+def test_the_paper_tier_gives_push_its_own_budgets_for_every_run_of_the_cell(
+    tmp_path: Path,
+) -> None:
+    """Push N = 3 at the paper's 9M agent-steps, push N = 6 at 3M, every other cell at 1M; the
+    same for every representation of a cell and for its Table II runs."""
+    expected = {("push", 3): 9_000_000, ("push", 6): 3_000_000}
+    budgets: dict[tuple[str, int], set[int]] = {}
+    for args in plan(TIERS["paper"], tmp_path):
+        budgets.setdefault((args.task, args.agents), set()).add(args.timesteps)
+    assert len(budgets) == 6
+    for cell, seen in budgets.items():
+        assert seen == {expected.get(cell, 1_000_000)}, cell
+    table2_push = [
+        a
+        for a in plan(TIERS["paper"], tmp_path)
+        if a.task == "push" and (a.drop_rate > 0 or a.unseen == "blank")
+    ]
+    assert len(table2_push) == 21 and {a.timesteps for a in table2_push} == {9_000_000}
