@@ -107,15 +107,14 @@ def test_the_paper_tier_gives_push_its_own_budgets_for_every_run_of_the_cell(
     """Push N = 3 at the paper's 9M agent-steps, push N = 6 at 3M, every other cell at 1M; the
     same for every representation of a cell and for its Table II runs."""
     expected = {("push", 3): 9_000_000, ("push", 6): 3_000_000}
+    runs = plan(TIERS["paper"], tmp_path)
     budgets: dict[tuple[str, int], set[int]] = {}
-    for args in plan(TIERS["paper"], tmp_path):
+    for args in runs:
         budgets.setdefault((args.task, args.agents), set()).add(args.timesteps)
     assert len(budgets) == 6
     for cell, seen in budgets.items():
         assert seen == {expected.get(cell, 1_000_000)}, cell
     table2_push = [
-        a
-        for a in plan(TIERS["paper"], tmp_path)
-        if a.task == "push" and (a.drop_rate > 0 or a.unseen == "blank")
+        a for a in runs if a.task == "push" and (a.drop_rate > 0 or a.unseen == "blank")
     ]
     assert len(table2_push) == 21 and {a.timesteps for a in table2_push} == {9_000_000}
