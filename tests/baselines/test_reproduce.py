@@ -114,7 +114,5 @@ def test_the_paper_tier_gives_push_its_own_budgets_for_every_run_of_the_cell(
     assert len(budgets) == 6
     for cell, seen in budgets.items():
         assert seen == {expected.get(cell, 1_000_000)}, cell
-    table2_push = [
-        a for a in runs if a.task == "push" and (a.drop_rate > 0 or a.unseen == "blank")
-    ]
+    table2_push = [a for a in runs if a.task == "push" and (a.drop_rate > 0 or a.unseen == "blank")]
     assert len(table2_push) == 21 and {a.timesteps for a in table2_push} == {9_000_000}
