@@ -154,12 +154,17 @@ def test_a_track_never_takes_a_detection_beyond_the_distance_gate() -> None:
 def test_gated_identities_survive_dropped_and_split_detections(
     seed: int, n: int, drop: float, split: float
 ) -> None:
-    """Objects 100 px apart move up to 1 px a frame; each frame drops some detections and
-    splits others in two (3 px either side). No track changes role, none takes a detection
-    beyond its gate, and every seen track sits on its own object."""
+    """Objects at least 120 px apart move up to 1 px a frame; each frame drops some detections
+    and splits others in two (3 px either side). No track changes role, none takes a detection
+    beyond its gate, and every seen track sits on its own object.
+
+    The spacing is what makes the last claim hold: a track missed k frames reaches
+    ``16 (k + 1)`` px, 80 px by the fifth frame, and with objects only 80 px apart it may then
+    rightly take the spare half of a neighbour's split detection (hypothesis found such a case
+    at 100 px spacing with +-10 px jitter)."""
     rng = np.random.default_rng(seed)
     roles = rng.integers(0, 2, n)
-    xy = scatter(rng, n, 100.0)
+    xy = scatter(rng, n, 150.0)
     tracker = Tracker()
     tracker.update(dets(xy, roles.tolist()))
     for _ in range(5):
