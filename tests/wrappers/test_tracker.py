@@ -158,10 +158,9 @@ def test_gated_identities_survive_dropped_and_split_detections(
     and splits others in two (3 px either side). No track changes role, none takes a detection
     beyond its gate, and every seen track sits on its own object.
 
-    The spacing is what makes the last claim hold: a track missed k frames reaches
-    ``16 (k + 1)`` px, 80 px by the fifth frame, and with objects only 80 px apart it may then
-    rightly take the spare half of a neighbour's split detection (hypothesis found such a case
-    at 100 px spacing with +-10 px jitter)."""
+    The spacing is what makes the last claim hold: under the default gate a track missed k
+    frames reaches ``16 (k + 1)`` px, 80 px by the fifth frame, and with objects closer than
+    that it may rightly take the spare half of a neighbour's split detection."""
     rng = np.random.default_rng(seed)
     roles = rng.integers(0, 2, n)
     xy = scatter(rng, n, 150.0)
