@@ -1,18 +1,24 @@
 """How much better than random can a team do on cooperative push in one episode (50 steps)?
 
-Run: ``.venv/bin/python scripts/push_scripted_policy.py [--episodes 100] [--agents 3]``.
+Run: ``.venv/bin/python scripts/push_scripted_policy.py [--episodes 100] [--agents 3]
+[--drop-rate 0.1] [--unseen keep|blank] [--latest-frame-only]``.
 
 ``scripted``: a hand-written policy that sees the true positions. Each agent heads for the point
 just behind the ball (on the far side from the target), going around the ball when it is on the
 wrong side, and pushes towards the target once it is there. ``tracklets``: the same pusher, each
 agent reading its own, the ball's and the target's positions from its semantic-tracklet
-observation (the latest frame of its nodes, as ``baselines`` trains on: ``make_env``, the ``k``
-and ``history`` of ``PPOConfig``, on the rendered image), mapped back to the world by the camera;
-it shows whether the tracklets hold what the task needs. These and a uniformly random policy play
-the same episodes (``reset(seed=e)`` for ``e`` in ``0 .. episodes - 1``). Printed: the episode
-reward in the paper's convention (the team reward summed over the episode's steps and over the N
-agents), mean and std over episodes, and the ball's distance to the target at the start and at
-the end.
+observation (as ``baselines`` trains on: ``make_env``, the ``k`` and ``history`` of
+``PPOConfig``, on the rendered image), mapped back to the world by the camera; it shows whether
+the tracklets hold what the task needs. Each position comes from the newest frame of the node's
+history that shows the object: the latest frame, except under ``--unseen blank``, where a frame
+whose detection was dropped is zeros and an older frame is read (``--latest-frame-only`` reads
+the latest frame alone: an agent that finds itself, the ball or the target missing there stays
+still). ``--drop-rate`` and ``--unseen`` are the tracklet wrapper's options (Table II's study);
+these options change only the ``tracklets`` row.
+These and a uniformly random policy play the same episodes (``reset(seed=e)`` for ``e`` in
+``0 .. episodes - 1``). Printed: the episode reward in the paper's convention (the team reward
+summed over the episode's steps and over the N agents), mean and std over episodes, and the
+ball's distance to the target at the start and at the end.
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ from vmpe.cooperative_push_v1 import BALL_RADIUS
 from vmpe.physics import DISCRETE_DIRECTIONS
 from vmpe.render import Camera
 from wrappers import SemanticTrackletWrapper
+from wrappers.graph import UNSEEN_MODES
 
 POLICIES = ("scripted", "tracklets", "random")
 
@@ -57,45 +64,68 @@ def pusher_actions(pos: np.ndarray, n: int, agent_radius: float) -> list[int]:
 
 
 def tracklet_position(
-    nodes: np.ndarray, mask: np.ndarray, role: int, x: int, camera: Camera
+    nodes: np.ndarray,
+    mask: np.ndarray,
+    role: str,
+    names: tuple[str, ...],
+    camera: Camera,
+    frames: int,
 ) -> np.ndarray:
-    """World ``(x, y)`` of the first real node whose role column ``role`` is set (``nan`` if
-    none), from its scaled pixel coordinates in columns ``x`` and ``x + 1``."""
+    """World ``(x, y)`` of the first real node that shows role ``role`` in one of its newest
+    ``frames`` frames, read from the newest such frame's scaled pixel coordinates (``nan`` if no
+    node shows it)."""
     for node, real in zip(nodes, mask, strict=True):
-        if real > 0.5 and node[role] > 0.5:
-            half = 2.0 * camera.scale
-            return np.array(
-                [node[x] * (camera.width - 1) / half, -node[x + 1] * (camera.height - 1) / half]
-            )
+        if real < 0.5:
+            continue
+        for t in range(frames):
+            if node[names.index(f"{role}@t-{t}")] > 0.5:
+                x = names.index(f"x@t-{t}")
+                half = 2.0 * camera.scale
+                return np.array(
+                    [node[x] * (camera.width - 1) / half, -node[x + 1] * (camera.height - 1) / half]
+                )
     return np.full(2, np.nan)
 
 
-def tracklet_actions(obs: dict, env: SemanticTrackletWrapper, n: int, radius: float) -> list[int]:
-    """The scripted pushers' actions, each agent from the latest frame of its own nodes."""
+def tracklet_actions(
+    obs: dict, env: SemanticTrackletWrapper, n: int, radius: float, frames: int
+) -> list[int]:
+    """The scripted pushers' actions, each agent from the newest ``frames`` frames of its own
+    nodes."""
     names = env.feature_names()
-    x = names.index("x@t-0")
     actions = []
     for i, agent in enumerate(env.possible_agents):
         nodes, mask = obs[agent]["nodes"], obs[agent]["mask"]
         pos = np.zeros((n + 2, 2))
         for row, role in ((i, "self"), (n, "ball"), (n + 1, "target")):
-            column = names.index(f"{role}@t-0")
-            pos[row] = tracklet_position(nodes, mask, column, x, env.unwrapped.camera)
+            pos[row] = tracklet_position(nodes, mask, role, names, env.unwrapped.camera, frames)
         actions.append(0 if np.isnan(pos).any() else pusher_actions(pos, n, radius)[i])
     return actions
 
 
-def make_env(agents: int) -> SemanticTrackletWrapper:
+def make_env(agents: int, drop_rate: float = 0.0, unseen: str = "keep") -> SemanticTrackletWrapper:
     """Push with the tracklet wrapper at the baselines' ``k`` and ``history`` (``PPOConfig``)."""
     ppo = PPOConfig()
     return SemanticTrackletWrapper(
-        cooperative_push_v1.parallel_env(N=agents), k=ppo.k, history=ppo.history
+        cooperative_push_v1.parallel_env(N=agents),
+        k=ppo.k,
+        history=ppo.history,
+        drop_rate=drop_rate,
+        unseen=unseen,
     )
 
 
-def play(policy: str, episodes: int, agents: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def play(
+    policy: str,
+    episodes: int,
+    agents: int,
+    drop_rate: float = 0.0,
+    unseen: str = "keep",
+    latest_frame_only: bool = False,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Paper-convention episode rewards and the ball's start and end distances to the target."""
-    env = make_env(agents)
+    env = make_env(agents, drop_rate, unseen)
+    frames = 1 if latest_frame_only else env.history
     core = env.unwrapped.core
     radius = core.scenario.agent_radius
     rng = np.random.default_rng(0)
@@ -108,7 +138,7 @@ def play(policy: str, episodes: int, agents: int) -> tuple[np.ndarray, np.ndarra
             if policy == "scripted":
                 chosen = pusher_actions(core.pos[0], agents, radius)
             elif policy == "tracklets":
-                chosen = tracklet_actions(obs, env, agents, radius)
+                chosen = tracklet_actions(obs, env, agents, radius, frames)
             else:
                 chosen = rng.integers(5, size=agents).tolist()
             obs, reward, *_ = env.step(dict(zip(env.agents, chosen, strict=True)))
@@ -123,12 +153,26 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--agents", type=int, default=3)
+    parser.add_argument("--drop-rate", type=float, default=0.0, help="tracklets row only")
+    parser.add_argument("--unseen", choices=UNSEEN_MODES, default="keep", help="tracklets only")
+    parser.add_argument("--latest-frame-only", action="store_true", help="tracklets only")
     args = parser.parse_args()
-    print(f"cooperative_push_v1 N={args.agents}, {args.episodes} episodes (seeds 0..)")
+    print(
+        f"cooperative_push_v1 N={args.agents}, {args.episodes} episodes (seeds 0..), "
+        f"drop rate {args.drop_rate:g}, unseen {args.unseen}"
+        + (", the tracklet pusher reads the latest frame only" if args.latest_frame_only else "")
+    )
     print("| policy | episode reward (paper convention) | ball to target: start -> end |")
     print("|---|---:|---:|")
     for policy in POLICIES:
-        rewards, start, end = play(policy, args.episodes, args.agents)
+        rewards, start, end = play(
+            policy,
+            args.episodes,
+            args.agents,
+            args.drop_rate,
+            args.unseen,
+            args.latest_frame_only,
+        )
         print(
             f"| {policy} | {rewards.mean():.1f} ± {rewards.std():.1f} "
             f"| {start.mean():.2f} -> {end.mean():.2f} |"

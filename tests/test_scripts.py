@@ -79,6 +79,25 @@ def test_a_scripted_pusher_beats_random_on_push() -> None:
         assert end < start - 0.2, rows  # the ball gets closer to the target
 
 
+def test_the_scripted_pusher_reads_past_blanked_frames() -> None:
+    """With detections dropped and blanked (Table II's ``--unseen blank``), the tracklet pusher
+    reads each object from the newest frame that shows it and still pushes the ball; reading
+    the latest frame alone, it barely does (10 episodes: about -290 and -354 against -373)."""
+    args = ("--episodes", "10", "--drop-rate", "0.4", "--unseen", "blank")
+    gains = []
+    for extra in ((), ("--latest-frame-only",)):
+        out = run_script("scripts/push_scripted_policy.py", *args, *extra)
+        assert "drop rate 0.4, unseen blank" in out.splitlines()[0], out
+        rows = {r[0]: r[1:] for r in table_rows(out)}
+        random = float(rows["random"][0].split(" ± ")[0])
+        score = float(rows["tracklets"][0].split(" ± ")[0])
+        start, end = (float(v) for v in rows["tracklets"][1].split(" -> "))
+        gains.append((score - random, start - end))
+    (history_gain, history_moved), (latest_gain, latest_moved) = gains
+    assert history_gain > 40.0 and history_moved > 0.4, gains
+    assert latest_gain < history_gain - 20.0 and latest_moved < history_moved, gains
+
+
 def test_entity_speed_benchmark_prints_every_task() -> None:
     rows = table_rows(run_script("benchmarks/entity_speed.py", "--episodes", "2"))
     assert [r[0] for r in rows] == [
