@@ -197,7 +197,10 @@ class TrainArgs:
             Part of :meth:`identity`, since it changes what a run records (records from before
             the field existed played both passes: ``True``); ``baselines.reproduce.finished``
             counts a run with both passes as finished for the same run without the second.
-        checkpoints: checkpoints over the run (plus the final one).
+        checkpoints: checkpoints over the run (plus the final one). How often a run is saved,
+            not what it trains (saving reads the model and draws from no random stream;
+            tested), so not part of :meth:`identity`: a study may save its runs more often
+            than the runs of its records did.
         max_minutes: stop training after this wall time (0: no limit); the run then ends early.
         progress: show a progress bar.
         device: ``auto`` (a GPU where torch sees one, else the CPU), ``cpu`` or ``cuda``.
@@ -298,7 +301,7 @@ class TrainArgs:
         """What defines the experiment (a resumed run must match it; the budget may grow)."""
         d = to_dict(self)
         execution = ("device", "threads", "env_workers", "address", "num_env_runners")
-        for key in ("timesteps", "out", "progress", "max_minutes", *execution):
+        for key in ("timesteps", "out", "progress", "max_minutes", "checkpoints", *execution):
             d.pop(key)
         return d
 

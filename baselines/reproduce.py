@@ -68,6 +68,10 @@ from baselines.results import read_json, versions, write_json
 
 RANDOM_REPEATS = 10
 """Evaluations of the random policy per seed (like the final metric's ten evaluations)."""
+CHECKPOINTS = 8
+"""Checkpoints per run: a run cut off by the end of a sitting resumes having lost at most an
+eighth of its training (records made with 2 match the same runs; not part of a run's
+identity)."""
 
 
 @dataclass(frozen=True)
@@ -256,7 +260,7 @@ def _args(
         eval_episodes=tier.eval_episodes,
         eval_every_episodes=tier.eval_every_episodes,
         eval_deterministic=tier.eval_deterministic,
-        checkpoints=2,
+        checkpoints=CHECKPOINTS,
         progress=False,
         ppo=tier.ppo,
     )

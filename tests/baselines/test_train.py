@@ -11,7 +11,7 @@ import torch
 from baselines_testing import tiny_args
 
 from baselines.checkpoints import CheckpointError, load_model
-from baselines.config import check_args
+from baselines.config import TrainArgs, check_args
 from baselines.train import main, run
 
 
@@ -69,6 +69,27 @@ def test_a_run_without_the_deterministic_pass_trains_and_samples_the_same(tmp_pa
     ]
     assert weights[0].keys() == weights[1].keys()
     assert all(torch.equal(weights[0][k], weights[1][k]) for k in weights[0])
+
+
+def test_how_often_a_run_checkpoints_changes_nothing_it_trains(tmp_path: Path) -> None:
+    """Saving reads the model and draws from no random stream: a run saved at every evaluation
+    trains and evaluates as the one saved once, bit for bit, and either resumes the other."""
+    kwargs = {"timesteps": 450, "evaluations": 3, "drop_rate": 0.2, "seed": 1}
+    once = run(tiny_args(tmp_path / "once", checkpoints=1, **kwargs))
+    often = run(tiny_args(tmp_path / "often", checkpoints=3, **kwargs))
+    saved = [len(list((tmp_path / n / "checkpoints").glob("step_*"))) for n in ("once", "often")]
+    assert saved == [1, 3], saved  # the often run saved at each evaluation (the last is final)
+    for row, other in zip(once["evaluations"], often["evaluations"], strict=True):
+        assert {k: v for k, v in row.items() if k != "wall_time_s"} == {
+            k: v for k, v in other.items() if k != "wall_time_s"
+        }
+    weights = [
+        load_model(tmp_path / name / "model.zip").policy.state_dict() for name in ("once", "often")
+    ]
+    assert all(torch.equal(weights[0][k], weights[1][k]) for k in weights[0])
+    assert TrainArgs(checkpoints=2).identity() == TrainArgs(checkpoints=8).identity()
+    longer = run(tiny_args(tmp_path / "once", checkpoints=5, **{**kwargs, "timesteps": 600}), True)
+    assert longer["agent_steps"] == 600
 
 
 def test_resume_continues_the_protocol(tmp_path: Path) -> None:
