@@ -15,10 +15,10 @@ whose detection was dropped is zeros and an older frame is read (``--latest-fram
 the latest frame alone: an agent that finds itself, the ball or the target missing there stays
 still). ``--drop-rate`` and ``--unseen`` are the tracklet wrapper's options (Table II's study);
 these options change only the ``tracklets`` row. The two pushers and a uniformly random policy
-play the same episodes (``reset(seed=e)`` for ``e`` in
-``0 .. episodes - 1``). Printed: the episode reward in the paper's convention (the team reward
-summed over the episode's steps and over the N agents), mean and std over episodes, and the
-ball's distance to the target at the start and at the end.
+play the same episodes (``reset(seed=e)`` for ``e`` in ``0 .. episodes - 1``). Printed: the
+episode reward in the paper's convention (the team reward summed over the episode's steps and
+over the N agents), mean and std over episodes, and the ball's distance to the target at the
+start and at the end.
 """
 
 from __future__ import annotations
