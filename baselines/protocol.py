@@ -1,10 +1,11 @@
 """The evaluation protocol's bookkeeping of a run, the same for every training engine.
 
 :class:`ProtocolBook` keeps what ``results.json`` records and what ``--resume`` continues: the
-evaluations so far, when the next one is due, wall and evaluation time, and the versions the
-run trains with. The SB3 engine's ``baselines.train.ProtocolCallback`` and the RLlib engine's
-``baselines.rllib_engine.RLlibProtocol`` are books; each keeps ``num_timesteps`` (agent-steps
-so far) up to date and decides when to call :meth:`ProtocolBook.record_evaluation`.
+evaluations so far, when the next one is due, wall and evaluation time, the versions the run
+trains with, and its sittings (``segments``: the agent-step each started from and its commit).
+The SB3 engine's ``baselines.train.ProtocolCallback`` and the RLlib engine's
+``baselines.rllib_engine.RLlibProtocol`` are books; each keeps ``num_timesteps`` (agent-steps so
+far) up to date and decides when to call :meth:`ProtocolBook.record_evaluation`.
 """
 
 from __future__ import annotations
@@ -48,6 +49,15 @@ class ProtocolBook:
         self.wall_before: float = float(state.get("wall_time_s", 0.0))
         self.eval_time: float = float(state.get("eval_time_s", 0.0))
         self.finished_episodes: int = int(state.get("finished_episodes", 0))
+        # One entry per sitting: a resumed run is not bit-identical to an uninterrupted one
+        # (the environments restart their episodes), so its record says where it resumed.
+        self.segments: list[dict[str, Any]] = list(state.get("segments", []))
+        self.segments.append(
+            {
+                "from_agent_steps": int(state.get("num_timesteps", 0)),
+                "commit": self.versions["commit"],
+            }
+        )
         self.started = time.perf_counter()
         self.stopped_by_time = False
 
@@ -85,6 +95,7 @@ class ProtocolBook:
             "eval_time_s": self.eval_time,
             "finished_episodes": self.finished_episodes,
             "num_timesteps": self.num_timesteps,
+            "segments": self.segments,
         }
 
     def record_evaluation(self, model: Any) -> dict[str, Any]:

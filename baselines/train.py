@@ -203,6 +203,7 @@ def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: 
         "wall_time_s": round(cb.wall_time(), 3),
         "eval_time_s": round(cb.eval_time, 3),
         "agent_steps_per_s": round(steps / train_time, 1),
+        "segments": cb.segments,
         "evaluations": cb.evaluations,
         "config": to_dict(args),
         "versions": cb.versions,

@@ -97,9 +97,14 @@ def test_resume_continues_the_protocol(tmp_path: Path) -> None:
     run(tiny_args(out, timesteps=150, evaluations=1))
     with pytest.raises(FileExistsError, match="--resume"):
         run(tiny_args(out, timesteps=300, evaluations=1))
+    first = json.loads((out / "results.json").read_text())["segments"]
+    assert [s["from_agent_steps"] for s in first] == [0]
     r = run(tiny_args(out, timesteps=300, evaluations=1), resume=True)
     assert r["agent_steps"] == 300
     assert [e["agent_steps"] for e in r["evaluations"]] == [150, 300]
+    # the record says the run was resumed, where, and with which code
+    assert [s["from_agent_steps"] for s in r["segments"]] == [0, 150]
+    assert all(s["commit"] == r["versions"]["commit"] for s in r["segments"])
 
 
 def test_resume_with_other_arguments_is_refused(tmp_path: Path) -> None:

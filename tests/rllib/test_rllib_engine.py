@@ -94,6 +94,7 @@ def test_a_run_resumes_from_its_rllib_checkpoint(gcn_run: Path, tmp_path: Path) 
     assert results["agent_steps"] == 300 and len(results["evaluations"]) == 2
     assert results["evaluations"][0] == first[0]
     assert results["evaluations"][1]["agent_steps"] == 300
+    assert [s["from_agent_steps"] for s in results["segments"]] == [0, 150]
 
 
 def test_rays_files_stay_in_the_tests_temporary_directory(gcn_run: Path, ray_home: Path) -> None:
