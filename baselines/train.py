@@ -10,7 +10,8 @@ evaluation, the final metric, wall time, agent-steps/s, seed, versions; updated 
 TensorBoard logs in ``tb/`` (``tensorboard --logdir DIR/tb``); checkpoints in ``checkpoints/``;
 the final ``model.zip``. ``--resume`` continues the newest checkpoint of ``--out`` (the
 environments restart their episodes there, so a resumed run is not bit-identical to an
-uninterrupted one). The budget is in agent-steps (one per agent and env step); see
+uninterrupted one; ``results.json``'s ``segments`` lists each sitting's first agent-step and
+commit). The budget is in agent-steps (one per agent and env step); see
 ``baselines.evaluation`` for the protocol and the reward convention.
 """
 
