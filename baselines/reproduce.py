@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from baselines.checkpoints import latest_checkpoint, load_state
 from baselines.config import (
     BASELINES,
     DEVICES,
@@ -479,9 +480,17 @@ def from_records(args: TrainArgs, records: list[dict[str, Any] | None]) -> float
     return float(np.mean(same)) * args.total_timesteps() / 3600 if same else float("nan")
 
 
+def checkpointed_steps(args: TrainArgs) -> int:
+    """The agent-steps of an interrupted run's newest checkpoint in its ``--out`` (0 if none):
+    where ``reproduce`` resumes it."""
+    folder = latest_checkpoint(Path(args.out))
+    return 0 if folder is None else int(load_state(folder).get("num_timesteps", 0))
+
+
 def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float:
     """Print every run of ``tier`` with its estimated wall time, or its record's where it has
-    finished in ``out``; return the estimate of the runs still to train, in hours."""
+    finished in ``out``; an interrupted run counts only what is left after its newest
+    checkpoint. Return the estimate of the runs still to train, in hours."""
     runs = plan(tier, out)
     rates = json.loads(RATES.read_text())["rates"] if RATES.exists() else {}
     hours = estimate_hours(runs, rates)
@@ -489,18 +498,26 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
     hours = [
         from_records(args, done) if np.isnan(h) else h for args, h in zip(runs, hours, strict=True)
     ]
+    resumed = [
+        0 if d is not None else checkpointed_steps(a) for a, d in zip(runs, done, strict=True)
+    ]
+    hours = [
+        h * (1 - steps / a.total_timesteps())
+        for a, h, steps in zip(runs, hours, resumed, strict=True)
+    ]
     todo = sum(d is None for d in done)
     print(
         f"{tier.name} tier: {len(runs)} runs, {len(runs) - todo} finished in {out}, {todo} to "
         f"train, {jobs} at a time (rates: {RATES})",
         file=log,
     )
-    for args, h, record in zip(runs, hours, done, strict=True):
+    for args, h, record, steps in zip(runs, hours, done, resumed, strict=True):
         name = Path(args.out).name
         if record is not None:
             cost = f"finished ({record['wall_time_s'] / 60:.0f} min)"
         else:
             cost = "no measured rate, no finished run" if np.isnan(h) else f"~{h * 60:.0f} min"
+            cost += f" (resumes from its checkpoint at {steps:,})" if steps else ""
         print(f"  {name}: {args.total_timesteps():,} agent-steps, {cost}", file=log)
     left = np.array([h for h, record in zip(hours, done, strict=True) if record is None])
     serial = float(np.nansum(left))

@@ -177,3 +177,17 @@ def test_plan_estimates_every_run_of_the_paper_tier(tmp_path: Path) -> None:
     lines = log.getvalue().splitlines()
     assert "153 runs, 1 finished" in lines[0] and lines[1].endswith("finished (10 min)")
     assert 0 < left < hours and "of the 152 runs to train" in lines[-1]
+    # An interrupted run counts only what is left after its newest checkpoint.
+    from baselines.checkpoints import checkpoint_folder, mark_latest
+
+    second = plan(TIERS["paper"], tmp_path)[1]
+    folder = checkpoint_folder(Path(second.out), second.total_timesteps() // 2)
+    (folder / "model.zip").write_bytes(b"")
+    mark_latest(Path(second.out), folder, {"num_timesteps": second.total_timesteps() // 2})
+    log = io.StringIO()
+    assert print_plan(TIERS["paper"], tmp_path, jobs=1, log=log) < left
+    before = int(lines[2].rsplit("~", 1)[1].split()[0])
+    line = log.getvalue().splitlines()[2]
+    half = f"{second.total_timesteps() // 2:,}"
+    assert line.endswith(f"min (resumes from its checkpoint at {half})"), line
+    assert abs(int(line.rsplit("~", 1)[1].split()[0]) - before / 2) <= 1, (line, before)
