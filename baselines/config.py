@@ -197,7 +197,8 @@ class TrainArgs:
             Part of :meth:`identity`, since it changes what a run records (records from before
             the field existed played both passes: ``True``); ``baselines.reproduce.finished``
             counts a run with both passes as finished for the same run without the second.
-        checkpoints: checkpoints over the run (plus the final one). How often a run is saved,
+        checkpoints: checkpoints over the run, at least (plus the final one; saved at
+            evaluations, so at most one per evaluation). How often a run is saved,
             not what it trains (saving reads the model and draws from no random stream;
             tested), so not part of :meth:`identity`: a study may save its runs more often
             than the runs of its records did.

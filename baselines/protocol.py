@@ -10,7 +10,6 @@ far) up to date and decides when to call :meth:`ProtocolBook.record_evaluation`.
 
 from __future__ import annotations
 
-import math
 import time
 from typing import Any
 
@@ -42,7 +41,13 @@ class ProtocolBook:
         # work tree moves on while the run goes.
         self.versions = versions()
         self.eval_every = args.eval_every()
-        self.checkpoint_every = max(1, math.ceil(args.evaluations / max(1, args.checkpoints)))
+        # Evaluations in the schedule (GFootball's episodes vary, so there the nominal count);
+        # saving at every ``checkpoint_every``-th makes at least ``args.checkpoints`` saves.
+        scheduled = args.evaluations
+        if not is_football(args.task):
+            episodes = args.total_timesteps() // (args.agents * args.episode_steps)
+            scheduled = max(1, episodes // self.eval_every)
+        self.checkpoint_every = max(1, scheduled // max(1, args.checkpoints))
         state = state or {}
         self.evaluations: list[dict[str, Any]] = list(state.get("evaluations", []))
         self.next_eval: int = int(state.get("next_eval", self.eval_every))

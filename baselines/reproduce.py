@@ -24,6 +24,7 @@ import argparse
 import concurrent.futures as cf
 import dataclasses
 import json
+import math
 import multiprocessing
 import sys
 import time
@@ -69,10 +70,12 @@ from baselines.results import read_json, versions, write_json
 
 RANDOM_REPEATS = 10
 """Evaluations of the random policy per seed (like the final metric's ten evaluations)."""
-CHECKPOINTS = 8
-"""Checkpoints per run: a run cut off by the end of a sitting resumes having lost at most an
-eighth of its training (records made with 2 match the same runs; not part of a run's
-identity)."""
+CHECKPOINTS, CHECKPOINT_EVERY = 8, 250_000
+"""A run saves at least ``CHECKPOINTS`` checkpoints, and one per ``CHECKPOINT_EVERY``
+agent-steps where its evaluations are that dense: a run cut off by the end of a sitting
+resumes having lost at most an eighth of its training or about 250,000 agent-steps (17 min of
+a CNN run here). How often a run saves is not part of its identity: records made with other
+counts match the same runs."""
 
 
 @dataclass(frozen=True)
@@ -261,7 +264,7 @@ def _args(
         eval_episodes=tier.eval_episodes,
         eval_every_episodes=tier.eval_every_episodes,
         eval_deterministic=tier.eval_deterministic,
-        checkpoints=CHECKPOINTS,
+        checkpoints=max(CHECKPOINTS, math.ceil(tier.budget(task, n) / CHECKPOINT_EVERY)),
         progress=False,
         ppo=tier.ppo,
     )

@@ -12,7 +12,16 @@ from pathlib import Path
 import pytest
 
 from baselines.config import PPOConfig
-from baselines.reproduce import TIERS, Tier, plan, print_plan, reproduce
+from baselines.protocol import ProtocolBook
+from baselines.reproduce import (
+    CHECKPOINT_EVERY,
+    CHECKPOINTS,
+    TIERS,
+    Tier,
+    plan,
+    print_plan,
+    reproduce,
+)
 
 BOTH = Tier(
     "tiny",
@@ -29,6 +38,18 @@ BOTH = Tier(
 )
 SAMPLED = dataclasses.replace(BOTH, seeds=(0, 1), eval_deterministic=False)
 DETERMINISTIC_TABLE = "## Table I layout, most likely actions (deterministic evaluation)"
+
+
+def test_a_paper_run_cut_off_loses_at_most_an_eighth_or_250k_agent_steps(tmp_path: Path) -> None:
+    spacings = {}
+    for args in plan(TIERS["paper"], tmp_path):
+        book = ProtocolBook()
+        book.open_book(args, None)
+        spacing = book.checkpoint_every * args.eval_every() * args.agents * args.episode_steps
+        spacings[args.task, args.agents] = spacing
+        assert spacing <= max(CHECKPOINT_EVERY, args.total_timesteps() / CHECKPOINTS), args.out
+    # push N = 3 (9M, an evaluation every 225,600) saves at every evaluation
+    assert spacings["push", 3] == 225_600, spacings
 
 
 def test_only_the_football_tier_plays_the_sampled_pass_only(tmp_path: Path) -> None:
