@@ -40,7 +40,7 @@ SAMPLED = dataclasses.replace(BOTH, seeds=(0, 1), eval_deterministic=False)
 DETERMINISTIC_TABLE = "## Table I layout, most likely actions (deterministic evaluation)"
 
 
-def test_a_paper_run_cut_off_loses_at_most_an_eighth_or_250k_agent_steps(tmp_path: Path) -> None:
+def test_a_paper_run_cut_off_loses_at_most_an_eighth_or_500k_agent_steps(tmp_path: Path) -> None:
     spacings = {}
     for args in plan(TIERS["paper"], tmp_path):
         book = ProtocolBook()
@@ -48,8 +48,8 @@ def test_a_paper_run_cut_off_loses_at_most_an_eighth_or_250k_agent_steps(tmp_pat
         spacing = book.checkpoint_every * args.eval_every() * args.agents * args.episode_steps
         spacings[args.task, args.agents] = spacing
         assert spacing <= max(CHECKPOINT_EVERY, args.total_timesteps() / CHECKPOINTS), args.out
-    # push N = 3 (9M, an evaluation every 225,600) saves at every evaluation
-    assert spacings["push", 3] == 225_600, spacings
+    # push N = 3 (9M, an evaluation every 225,600) saves at every second evaluation
+    assert spacings["push", 3] == 451_200, spacings
 
 
 def test_only_the_football_tier_plays_the_sampled_pass_only(tmp_path: Path) -> None:
