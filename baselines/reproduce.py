@@ -64,9 +64,9 @@ RANDOM_REPEATS = 10
 CHECKPOINTS, CHECKPOINT_EVERY = 8, 500_000
 """A run saves at least ``CHECKPOINTS`` checkpoints, and one per ``CHECKPOINT_EVERY``
 agent-steps where its evaluations are that dense: a run cut off by the end of a sitting
-resumes having lost at most an eighth of its training or about 500,000 agent-steps (13 min of
-a CNN run here; a CNN checkpoint is about 20 MB). How often a run saves is not part of its
-identity: records made with other counts match the same runs."""
+resumes having lost at most an eighth of its training or about that many agent-steps. How
+often a run saves is not part of its identity: records made with other counts match the same
+runs."""
 
 
 @dataclass(frozen=True)
