@@ -20,7 +20,9 @@ closer than the sum of the radii), minus `0.1 *` the sum over predators of the d
 nearest prey. Predators that touch each other are not penalised: the paper's text says they are,
 its code does not, and its numbers come from its code.
 
-**Prey** are not learners. `prey_policy="escape"` (default): each prey accelerates away from the
+**Prey** are not learners. PIC's prey are a trained MADDPG policy, loaded from a checkpoint
+that its repository does not hold (`scripted_agent_ckpt/simple_tag_n6_train_prey/agents_best.ckpt`),
+so vmpe scripts them. `prey_policy="escape"` (default): each prey accelerates away from the
 predators (each predator's push weighted by the inverse of its distance), away from obstacles it
 is about to hit, back towards the arena when beyond `0.8 R` from the centre, plus Gaussian noise
 (std 0.3) from the env's seeded generator. `prey_policy="random"`: a uniformly random
