@@ -19,6 +19,15 @@ def _fmt(mean: float, spread: float, digits: int = 1) -> str:
     return f"{mean:.{digits}f} ± {spread:.{digits}f}"
 
 
+def _ours(runs: list[dict[str, Any]], metric: str = "final_metric", digits: int = 1) -> str:
+    """A cell's figure over the seeds of ``runs``: mean ± std, or the one seed's value marked
+    as such (its std would read as a spread of 0)."""
+    mean, spread = seed_stats(runs, metric)
+    if len(runs) < 2:
+        return f"{mean:.{digits}f} (1 seed)"
+    return _fmt(mean, spread, digits)
+
+
 def unseen_of(result: dict[str, Any]) -> str:
     """A run's ``--unseen`` mode (``keep`` for runs written before the option existed)."""
     return result.get("unseen", "keep")
@@ -90,7 +99,7 @@ def table1(
         speeds = []
         for (task, n), runs in zip(TABLE1_COLUMNS, runs_by_cell, strict=True):
             paper = _fmt(*paper_row[(task, n)]) if paper_row else "—"
-            ours = _fmt(*seed_stats(runs, metric)) if runs else "—"
+            ours = _ours(runs, metric) if runs else "—"
             cells.append(f"**{ours}** / {paper}" if runs and paper_row else f"{ours} / {paper}")
             speeds += [r["agent_steps_per_s"] for r in runs]
         cells.append(f"{np.mean(speeds):,.0f}" if speeds else "—")
@@ -123,7 +132,7 @@ def table3(
         for task, n in TABLE3_COLUMNS:
             runs = groups.get((name, task, n, 0.0), [])
             paper = _fmt(*paper_row[(task, n)], digits=digits)
-            ours = f"**{_fmt(*seed_stats(runs, metric), digits=digits)}**" if runs else "—"
+            ours = f"**{_ours(runs, metric, digits)}**" if runs else "—"
             cells.append(f"{ours} / {paper}")
         lines.append("| " + " | ".join(cells) + " |")
     if reference:
@@ -146,7 +155,7 @@ def table2(results: list[dict[str, Any]], rates: Iterable[float] = (0.0, 0.1, 0.
         for rate in rates:
             runs = groups.get(("Tracklets+GCN", task, n, rate), [])
             ref = _fmt(*paper[rate], digits=1) if rate in paper else "—"
-            cells.append(f"**{_fmt(*seed_stats(runs))}** / {ref}" if runs else f"— / {ref}")
+            cells.append(f"**{_ours(runs)}** / {ref}" if runs else f"— / {ref}")
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

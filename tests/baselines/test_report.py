@@ -1,4 +1,4 @@
-"""``baselines.report``'s Table III layout and checks (GFootball), on made-up records."""
+"""``baselines.report``'s table cells, Table III layout and GFootball checks, on made-up records."""
 
 from __future__ import annotations
 
@@ -59,3 +59,10 @@ def test_a_check_on_one_seed_says_that_no_spread_backs_it() -> None:
     assert claims[0].endswith("(GCN 0.80 ± 0.00, CNN 0.10 ± 0.00; 1 seed only: no spread yet)")
     assert all(c.endswith("; 1 seed only: no spread yet)") for c in claims), claims
     assert not any("seed only" in c for c in football_claims(RECORDS, RANDOM))
+
+
+def test_a_cell_of_one_seed_shows_its_value_without_a_spread() -> None:
+    one_seed = [r for r in RECORDS if r["seed"] == 0]
+    gcn = table3(one_seed).splitlines()[3]
+    assert "**0.80 (1 seed)** / 0.98 ± 0.07" in gcn and "± 0.00" not in gcn.split(" / ")[0]
+    assert "**0.90 ± 0.08**" in table3(RECORDS)
