@@ -133,18 +133,13 @@ def _vmpe_body(
         "and position (the seen flag is 0).",
         "",
         *_blank_table(results, tier),
-        "## Checks",
-        "",
-        *(claims(results, reference) or ["- no comparable runs"]),
-        "",
-        *_deterministic_section(
+        *_checks_and_curves(
+            claims(results, reference),
             results,
             tier,
             "## Table I layout, most likely actions (deterministic evaluation), ours / paper",
             lambda played: table1(played, None, metric="final_metric_deterministic"),
         ),
-        "![training curves](curves.png)",
-        "",
     ]
 
 
@@ -175,16 +170,31 @@ def _football_body(
         "",
         table3(results, reference, metric="final_metric_last_ten"),
         "",
-        "## Checks",
-        "",
-        *(football_claims(results, reference) or ["- no comparable runs"]),
-        "",
-        *_deterministic_section(
+        *_checks_and_curves(
+            football_claims(results, reference),
             results,
             tier,
             "## Most likely actions (deterministic evaluation): the best evaluation, ours / paper",
             lambda played: table3(played, None, metric="final_metric_deterministic"),
         ),
+    ]
+
+
+def _checks_and_curves(
+    checks: list[str],
+    results: list[dict[str, Any]],
+    tier: Tier,
+    heading: str,
+    table: Callable[[list[dict[str, Any]]], str],
+) -> list[str]:
+    """The report's tail: its checks, the most-likely-actions table under ``heading`` (see
+    ``_deterministic_section``) and the training curves."""
+    return [
+        "## Checks",
+        "",
+        *(checks or ["- no comparable runs"]),
+        "",
+        *_deterministic_section(results, tier, heading, table),
         "![training curves](curves.png)",
         "",
     ]
