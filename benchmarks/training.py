@@ -157,7 +157,8 @@ def main() -> None:
     parser.add_argument("--agents", type=int, nargs="+", default=[3])
     parser.add_argument("--agent-steps", type=int, default=12_000)
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--reprs", nargs="+", default=[f"{r}+{a}" for r, a in PAIRS])
+    pairs = [f"{r}+{a}" for r, a in PAIRS]
+    parser.add_argument("--reprs", nargs="+", choices=pairs, default=pairs, metavar="REPR+ARCH")
     parser.add_argument("--no-peers", action="store_true")
     parser.add_argument(
         "--json",

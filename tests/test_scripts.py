@@ -126,6 +126,18 @@ def test_training_benchmark_prints_its_table() -> None:
     assert float(rows[0][1].replace(",", "")) > 0 and float(rows[0][2]) > 0  # rate, RSS
 
 
+def test_training_benchmark_names_the_allowed_runs_on_a_bad_one() -> None:
+    bad = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks/training.py"), "--reprs", "pixels"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=ROOT,
+    )
+    assert bad.returncode == 2
+    assert "invalid choice: 'pixels'" in bad.stderr and "'pixels+cnn'" in bad.stderr
+
+
 def test_gcn_update_benchmark_prints_both_comparisons() -> None:
     out = run_script("benchmarks/gcn_update.py", "--batch", "32", "--repeats", "1")
     assert "baselines TrackletGCN:" in out and "multi-tensor:" in out
