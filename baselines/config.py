@@ -224,6 +224,9 @@ class TrainArgs:
             this machine).
         num_env_runners: RLlib's sampling processes (0: the driver samples); like ``address``
             how a run is executed, not part of :meth:`identity`.
+        max_cycles: steps per episode of a vmpe task, for training and evaluation (``None``: the
+            task's own, :data:`EPISODE_STEPS`); the vmpe envs' ``max_cycles``. Part of
+            :meth:`identity` (records from before the field existed are ``None``).
     """
 
     task: str = "navigation"
@@ -249,6 +252,7 @@ class TrainArgs:
     engine: str = "sb3"
     address: str = ""
     num_env_runners: int = 0
+    max_cycles: int | None = None
 
     @property
     def baseline(self) -> str:
@@ -257,8 +261,8 @@ class TrainArgs:
 
     @property
     def episode_steps(self) -> int:
-        """Steps per episode of the run's task."""
-        return EPISODE_STEPS[self.task]
+        """Steps per episode of the run's task (``max_cycles`` where set)."""
+        return self.max_cycles or EPISODE_STEPS[self.task]
 
     @property
     def rollout_steps(self) -> int:
@@ -287,8 +291,8 @@ class TrainArgs:
 
     def env_kwargs(self) -> dict[str, Any]:
         """The arguments of ``baselines.envs.make_vmpe_vec_env`` that this run fixes (all but
-        ``num_arenas`` and ``seed``)."""
-        return {
+        ``num_arenas`` and ``seed``); ``max_cycles`` for vmpe tasks only."""
+        kwargs: dict[str, Any] = {
             "task": self.task,
             "representation": self.repr,
             "N": self.agents,
@@ -297,6 +301,9 @@ class TrainArgs:
             "drop_rate": self.drop_rate,
             "unseen": self.unseen,
         }
+        if not is_football(self.task):
+            kwargs["max_cycles"] = self.max_cycles
+        return kwargs
 
     def identity(self) -> dict[str, Any]:
         """What defines the experiment (a resumed run must match it; the budget may grow)."""
@@ -343,6 +350,12 @@ def check_args(args: TrainArgs) -> None:
         raise ValueError(f"--unseen must be one of {UNSEEN_MODES}, got {args.unseen!r}")
     if args.device not in DEVICES:
         raise ValueError(f"--device must be one of {DEVICES}, got {args.device!r}")
+    if args.max_cycles is not None and (is_football(args.task) or args.max_cycles < 1):
+        raise ValueError(
+            f"--max-cycles must be a positive number of steps, for a vmpe task "
+            f"({', '.join(VMPE_TASKS)}; GFootball's scenarios fix their own), got "
+            f"{args.max_cycles} with --task {args.task}"
+        )
     check_engine(args.engine, args.address, args.num_env_runners)
     if args.threads < 0:
         raise ValueError(f"--threads must be >= 0 (0: every core), got {args.threads}")

@@ -147,6 +147,7 @@ def make_vmpe_vec_env(
     drop_rate: float = 0.0,
     unseen: str = "keep",
     image_size: int = 84,
+    max_cycles: int | None = None,
 ) -> VecEnv:
     """``num_arenas`` arenas of a vmpe task as a VecEnv of ``num_arenas * N`` slots.
 
@@ -159,6 +160,7 @@ def make_vmpe_vec_env(
         seed: if given, arena ``b`` is seeded with ``seed + b`` at the first reset.
         k, history, drop_rate, unseen: tracklet options (``tracklets`` only).
         image_size: side of the rendered square image.
+        max_cycles: steps per episode (``None``: the task's own).
     """
     if representation not in REPRS:
         raise ValueError(f"unknown representation {representation!r}; allowed: {REPRS}")
@@ -170,6 +172,7 @@ def make_vmpe_vec_env(
         N=N,
         image_size=image_size,
         obs_type=obs_type,
+        max_cycles=max_cycles,
     )
     if representation == "state":
         venv: VecEnv = StateVecEnv(base)

@@ -343,6 +343,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="what a tracklet node shows in a frame where its track was not seen: its last "
         "role and position (keep, the paper's tracker) or zeros (blank)",
     )
+    p.add_argument(
+        "--max-cycles",
+        type=int,
+        default=d.max_cycles,
+        help="steps per episode of a vmpe task (default: the task's own, 25; push 50)",
+    )
     p.add_argument("--evaluations", type=int, default=d.evaluations, help="evaluations per run")
     p.add_argument("--eval-episodes", type=int, default=d.eval_episodes)
     p.add_argument(
@@ -433,6 +439,7 @@ def args_from_cli(argv: list[str] | None = None) -> tuple[TrainArgs, bool]:
         engine=ns.engine,
         address=ns.address,
         num_env_runners=ns.num_env_runners,
+        max_cycles=ns.max_cycles,
     )
     return args, ns.resume
 

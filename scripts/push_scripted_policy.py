@@ -1,7 +1,7 @@
 """How much better than random can a team do on cooperative push in one episode (50 steps)?
 
 Run: ``.venv/bin/python scripts/push_scripted_policy.py [--episodes 100] [--agents 3]
-[--drop-rate 0.1] [--unseen keep|blank] [--latest-frame-only]``.
+[--drop-rate 0.1] [--unseen keep|blank] [--latest-frame-only] [--max-cycles 100]``.
 
 ``scripted``: a hand-written policy that sees the true positions. Each agent heads for the point
 just behind the ball (on the far side from the target), going around the ball when it is on the
@@ -103,11 +103,13 @@ def tracklet_actions(
     return actions
 
 
-def make_env(agents: int, drop_rate: float = 0.0, unseen: str = "keep") -> SemanticTrackletWrapper:
+def make_env(
+    agents: int, drop_rate: float = 0.0, unseen: str = "keep", max_cycles: int | None = None
+) -> SemanticTrackletWrapper:
     """Push with the tracklet wrapper at the baselines' ``k`` and ``history`` (``PPOConfig``)."""
     ppo = PPOConfig()
     return SemanticTrackletWrapper(
-        cooperative_push_v1.parallel_env(N=agents),
+        cooperative_push_v1.parallel_env(N=agents, max_cycles=max_cycles),
         k=ppo.k,
         history=ppo.history,
         drop_rate=drop_rate,
@@ -122,9 +124,10 @@ def play(
     drop_rate: float = 0.0,
     unseen: str = "keep",
     latest_frame_only: bool = False,
+    max_cycles: int | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Paper-convention episode rewards and the ball's start and end distances to the target."""
-    env = make_env(agents, drop_rate, unseen)
+    env = make_env(agents, drop_rate, unseen, max_cycles)
     frames = 1 if latest_frame_only else env.history
     core = env.unwrapped.core
     radius = core.scenario.agent_radius
@@ -156,9 +159,13 @@ def main() -> None:
     parser.add_argument("--drop-rate", type=float, default=0.0, help="tracklets row only")
     parser.add_argument("--unseen", choices=UNSEEN_MODES, default="keep", help="tracklets only")
     parser.add_argument("--latest-frame-only", action="store_true", help="tracklets only")
+    parser.add_argument(
+        "--max-cycles", type=int, default=None, help="steps per episode (default: the task's 50)"
+    )
     args = parser.parse_args()
     print(
-        f"cooperative_push_v1 N={args.agents}, {args.episodes} episodes (seeds 0..), "
+        f"cooperative_push_v1 N={args.agents}, {args.max_cycles or 50}-step episodes, "
+        f"{args.episodes} episodes (seeds 0..), "
         f"drop rate {args.drop_rate:g}, unseen {args.unseen}"
         + (", the tracklet pusher reads the latest frame only" if args.latest_frame_only else "")
     )
@@ -172,6 +179,7 @@ def main() -> None:
             args.drop_rate,
             args.unseen,
             args.latest_frame_only,
+            args.max_cycles,
         )
         print(
             f"| {policy} | {rewards.mean():.1f} ± {rewards.std():.1f} "

@@ -75,6 +75,21 @@ def test_train_and_evaluate_the_state_reference(tmp_path: Path) -> None:
     assert gif.stat().st_size > 0
 
 
+def test_train_cli_max_cycles_sets_the_episode_length(tmp_path: Path) -> None:
+    out = tmp_path / "push10"
+    train = run_cli(
+        "baselines.train",
+        *("--task", "push", "--repr", "state", "--arch", "mlp", "--max-cycles", "10"),
+        *("--timesteps", "2400", "--evaluations", "1", "--eval-episodes", "2"),
+        *("--out", str(out), *TINY_CLI),
+    )
+    assert train.returncode == 0, train.stderr
+    results = json.loads((out / "results.json").read_text())
+    assert results["config"]["max_cycles"] == 10
+    # 2,400 agent-steps of 3 agents: 80 training episodes of 10 steps (50-step ones: 16)
+    assert results["evaluations"][-1]["train_episodes"] == 80
+
+
 def test_train_cli_refuses_pixels_with_gcn(tmp_path: Path) -> None:
     p = run_cli("baselines.train", "--repr", "pixels", "--arch", "gcn", "--out", str(tmp_path))
     assert p.returncode == 2

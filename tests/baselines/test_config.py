@@ -82,6 +82,24 @@ def test_eval_deterministic_is_part_of_a_runs_identity_and_a_flag() -> None:
     assert args_from_cli(["--no-eval-deterministic"])[0].eval_deterministic is False
 
 
+def test_max_cycles_sets_the_episode_length_of_a_run() -> None:
+    args = TrainArgs(task="push", agents=6, repr="state", arch="mlp", max_cycles=100)
+    assert args.episode_steps == 100 and TrainArgs(task="push").episode_steps == 50
+    assert args.env_kwargs()["max_cycles"] == 100
+    assert args.identity()["max_cycles"] == 100 != TrainArgs().identity()["max_cycles"]
+    assert args_from_cli(["--task", "push", "--max-cycles", "100"])[0].max_cycles == 100
+    assert "max_cycles" not in TrainArgs(task="football_3v1").env_kwargs()
+    old_config = to_dict(TrainArgs(seed=4))
+    del old_config["max_cycles"]  # config.json / results.json from before the field
+    assert from_dict(old_config).identity() == TrainArgs(seed=4).identity()
+
+
+@pytest.mark.parametrize(("task", "cycles"), [("push", 0), ("football_3v1", 100)])
+def test_max_cycles_must_be_positive_and_for_a_vmpe_task(task: str, cycles: int) -> None:
+    with pytest.raises(ValueError, match=r"^--max-cycles must be a positive number of steps"):
+        check_args(TrainArgs(task=task, max_cycles=cycles))
+
+
 def test_a_config_written_before_eval_deterministic_loads_with_both_passes() -> None:
     old_config = to_dict(TrainArgs(seed=4))
     del old_config["eval_deterministic"]  # config.json / results.json from before the field

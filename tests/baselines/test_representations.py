@@ -167,6 +167,16 @@ def _assert_same(obs: dict, batch: dict, b: int) -> None:
         np.testing.assert_array_equal(single["mask"], batch["mask"][b * 3 + i])
 
 
+@pytest.mark.parametrize(("cycles", "first_end"), [(None, 50), (7, 7)])
+def test_max_cycles_sets_where_episodes_end(cycles: int | None, first_end: int) -> None:
+    venv = make_vmpe_vec_env("push", 2, representation="state", max_cycles=cycles, seed=0)
+    venv.reset()
+    dones = [step[3].all() for step in _step_all(venv, 2 * first_end)]
+    assert [t + 1 for t, done in enumerate(dones) if done] == [first_end, 2 * first_end]
+    assert not any(step[3].any() for step in _step_all(venv, first_end - 1))
+    venv.close()
+
+
 def test_drop_rate_and_unseen_need_tracklets() -> None:
     with pytest.raises(ValueError, match="tracklets"):
         make_vmpe_vec_env("navigation", 1, representation="pixels", drop_rate=0.1)
