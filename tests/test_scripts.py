@@ -158,6 +158,17 @@ def test_random_levels_print_every_column_beside_the_paper() -> None:
     assert all(float(r[1].split(" ± ")[0]) < 0 for r in rows if "Prey" not in r[0])
 
 
+def test_random_levels_at_another_episode_length() -> None:
+    """``--max-cycles 100``: the same episodes, run on past the task's own end, so push (whose
+    every step costs) loses more; the header says the length."""
+    short = table_rows(run_script("scripts/random_levels.py", "--episodes", "4"))
+    out = run_script("scripts/random_levels.py", "--episodes", "4", "--max-cycles", "100")
+    assert "random policy (vmpe, 100-step episodes)" in out.splitlines()[0]
+    long = table_rows(out)
+    for row in (4, 5):  # push N = 3 and N = 6: 50-step episodes by default
+        assert float(long[row][1].split(" ± ")[0]) < float(short[row][1].split(" ± ")[0])
+
+
 def test_training_ab_benchmark_prints_every_run() -> None:
     out = run_script(
         "benchmarks/training_ab.py",
