@@ -70,3 +70,22 @@ def test_the_random_levels_in_the_readme_are_what_the_code_gives() -> None:
     ).stdout
     measured = re.findall(r"^\| [\w ]+? N=\d \| (-?[\d.]+ ± [\d.]+) \|", out, re.M)
     assert [value for _, value in stated] == measured
+
+
+def test_the_100_step_push_random_level_in_the_readme_is_what_the_code_gives() -> None:
+    stated = re.search(r"random play at that length scores (-[\d,.]+ ± [\d.]+)", FIDELITY)
+    assert stated is not None
+    out = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "scripts" / "random_levels.py"),
+            *("--episodes", "100", "--max-cycles", "100"),
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+    ).stdout
+    measured = re.search(r"^\| Cooperative Push N=6 \| (-?[\d.]+ ± [\d.]+) \|", out, re.M)
+    assert measured is not None
+    assert stated.group(1).replace(",", "") == measured.group(1)
