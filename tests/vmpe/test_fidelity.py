@@ -18,6 +18,18 @@ README = (ROOT / "README.md").read_text()
 FIDELITY = README.split("## Fidelity to PIC", 1)[1].split("\n## ", 1)[0]
 
 
+def random_levels(*args: str) -> str:
+    """The stdout of ``scripts/random_levels.py args...`` (which must exit 0)."""
+    script = ROOT / "scripts" / "random_levels.py"
+    return subprocess.run(
+        [sys.executable, str(script), *args],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+    ).stdout
+
+
 def test_episode_lengths_are_the_papers() -> None:
     assert "Episodes are 25 steps, push 50" in FIDELITY
     for module, steps in (
@@ -61,13 +73,7 @@ def test_entity_constants_are_pics() -> None:
 def test_the_random_levels_in_the_readme_are_what_the_code_gives() -> None:
     stated = re.findall(r"^\| (\w[\w ]*? N=\d) \| (-?[\d.]+ ± [\d.]+) \|", FIDELITY, re.M)
     assert len(stated) == 6
-    out = subprocess.run(
-        [sys.executable, str(ROOT / "scripts" / "random_levels.py"), "--episodes", "100"],
-        capture_output=True,
-        text=True,
-        check=True,
-        timeout=300,
-    ).stdout
+    out = random_levels("--episodes", "100")
     measured = re.findall(r"^\| [\w ]+? N=\d \| (-?[\d.]+ ± [\d.]+) \|", out, re.M)
     assert [value for _, value in stated] == measured
 
@@ -75,17 +81,7 @@ def test_the_random_levels_in_the_readme_are_what_the_code_gives() -> None:
 def test_the_100_step_push_random_level_in_the_readme_is_what_the_code_gives() -> None:
     stated = re.search(r"random play at that length scores (-[\d,.]+ ± [\d.]+)", FIDELITY)
     assert stated is not None
-    out = subprocess.run(
-        [
-            sys.executable,
-            str(ROOT / "scripts" / "random_levels.py"),
-            *("--episodes", "100", "--max-cycles", "100"),
-        ],
-        capture_output=True,
-        text=True,
-        check=True,
-        timeout=300,
-    ).stdout
+    out = random_levels("--episodes", "100", "--max-cycles", "100")
     measured = re.search(r"^\| Cooperative Push N=6 \| (-?[\d.]+ ± [\d.]+) \|", out, re.M)
     assert measured is not None
     assert stated.group(1).replace(",", "") == measured.group(1)
