@@ -395,7 +395,7 @@ def random_reference_record(tier: Tier, out: Path) -> dict[tuple[str, int], tupl
 
 
 def random_reference(
-    tier: Tier, repeats: int = RANDOM_REPEATS
+    tier: Tier, repeats: int = RANDOM_REPEATS, max_cycles: int | None = None
 ) -> dict[tuple[str, int], tuple[float, float]]:
     """The random policy on each Table I cell of ``tier``, by the runs' evaluation protocol.
 
@@ -403,6 +403,8 @@ def random_reference(
     ``100 * s + r``) on the evaluation episodes of seed ``s`` (the start states every run of
     that seed is evaluated on), averaged like the final metric averages its last ten
     evaluations. Returns ``{(task, N): (mean, std over seeds)}`` in the paper's convention.
+    ``max_cycles`` plays the vmpe cells at that episode length (runs made with
+    ``--max-cycles``) instead of each task's own.
     """
     from baselines.train import EVAL_SEED
 
@@ -413,7 +415,9 @@ def random_reference(
         if is_football(task):
             venv = make_eval_env(task, tier.eval_episodes, representation="pixels", N=n)
         else:
-            venv = make_vmpe_vec_env(task, tier.eval_episodes, representation="state", N=n)
+            venv = make_vmpe_vec_env(
+                task, tier.eval_episodes, representation="state", N=n, max_cycles=max_cycles
+            )
         factor = paper_factor(task, n)
         n_actions = int(venv.action_space.n)
         per_seed = []

@@ -146,6 +146,8 @@ def test_random_reference_replays_the_runs_evaluation_episodes() -> None:
     first, second = random_reference(tier, repeats=2), random_reference(tier, repeats=2)
     assert first == second  # seeded: the same start states and the same random actions
     assert random_reference(tier, repeats=1) != first  # more repeats, another average
+    longer = random_reference(tier, repeats=2, max_cycles=40)  # the smoke tier: 25-step tasks
+    assert all(longer[cell][0] < first[cell][0] for cell in first if cell[0] == "navigation")
 
 
 def test_finished_runs_from_before_a_new_field_are_reused(tmp_path: Path) -> None:
