@@ -27,7 +27,7 @@ import argparse
 
 import numpy as np
 
-from baselines.config import PPOConfig
+from baselines.config import EPISODE_STEPS, PPOConfig
 from baselines.evaluation import paper_reward
 from vmpe import cooperative_push_v1
 from vmpe.cooperative_push_v1 import BALL_RADIUS
@@ -160,11 +160,12 @@ def main() -> None:
     parser.add_argument("--unseen", choices=UNSEEN_MODES, default="keep", help="tracklets only")
     parser.add_argument("--latest-frame-only", action="store_true", help="tracklets only")
     parser.add_argument(
-        "--max-cycles", type=int, default=None, help="steps per episode (default: the task's 50)"
+        "--max-cycles", type=int, default=None, help="steps per episode (default: the task's own)"
     )
     args = parser.parse_args()
     print(
-        f"cooperative_push_v1 N={args.agents}, {args.max_cycles or 50}-step episodes, "
+        f"cooperative_push_v1 N={args.agents}, "
+        f"{args.max_cycles or EPISODE_STEPS['push']}-step episodes, "
         f"{args.episodes} episodes (seeds 0..), "
         f"drop rate {args.drop_rate:g}, unseen {args.unseen}"
         + (", the tracklet pusher reads the latest frame only" if args.latest_frame_only else "")
