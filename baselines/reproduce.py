@@ -88,6 +88,9 @@ class Tier:
             a missed track keeps its last role and position) and ``blank`` (its frame is
             zeros: the dropped information is gone), which also runs its own 0 %.
         ppo: PPO hyperparameters (the same for every representation).
+        cell_ppo: a ``(task, N)`` cell's own values of some :class:`PPOConfig` fields
+            (``{"learning_rate": 3e-4}``), where the shared ones do not learn that cell even
+            from the state vectors; still the same for every representation of the cell.
         references: also run the reference pairs (``baselines.config.REFERENCES``, e.g.
             State+MLP on the ground-truth vectors) on every Table I cell and seed.
         pairs: the (representation, architecture) pairs of the comparison (default: every one
@@ -112,10 +115,21 @@ class Tier:
     ppo: PPOConfig = field(default_factory=PPOConfig)
     references: bool = True
     cell_timesteps: dict[tuple[str, int], int] = field(default_factory=dict)
+    cell_ppo: dict[tuple[str, int], dict[str, Any]] = field(default_factory=dict)
     pairs: tuple[tuple[str, str], ...] | None = None
     eval_every_episodes: int = 0
     random_repeats: int = RANDOM_REPEATS
     eval_deterministic: bool = True
+
+    def __post_init__(self) -> None:
+        allowed = {f.name for f in dataclasses.fields(PPOConfig)}
+        for cell, overrides in self.cell_ppo.items():
+            unknown = sorted(set(overrides) - allowed)
+            if unknown:
+                raise ValueError(
+                    f"tier {self.name!r}: cell_ppo[{cell}] sets {unknown}, which are not "
+                    f"PPOConfig fields; allowed: {sorted(allowed)}"
+                )
 
     @property
     def football(self) -> bool:
@@ -130,6 +144,21 @@ class Tier:
         """The budgets in words, for the report."""
         extra = "".join(f"; {t} N={n}: {b:,}" for (t, n), b in sorted(self.cell_timesteps.items()))
         return f"{self.timesteps:,} agent-steps per run{extra} (every representation alike)"
+
+    def ppo_of(self, task: str, n: int) -> PPOConfig:
+        """PPO hyperparameters of every run of ``task`` with ``n`` agents."""
+        return dataclasses.replace(self.ppo, **self.cell_ppo.get((task, n), {}))
+
+    def ppo_text(self) -> str:
+        """The hyperparameters in words, for the report: the shared ones, then each cell's own."""
+        shared = ", ".join(
+            f"{f.name}={getattr(self.ppo, f.name)}" for f in dataclasses.fields(self.ppo)
+        )
+        cells = "".join(
+            f"; {t} N={n}: " + ", ".join(f"{k}={v}" for k, v in sorted(overrides.items()))
+            for (t, n), overrides in sorted(self.cell_ppo.items())
+        )
+        return shared + cells + (" (every representation alike)" if cells else "")
 
 
 N3 = (("navigation", 3), ("prey_predator", 3), ("push", 3))
@@ -167,8 +196,11 @@ TIERS: dict[str, Tier] = {
         # At 1M even State+MLP stays within a spread of random on push (its 50-step episodes
         # give a third of the episodes); at 3M it clearly learns, but the tracklet rows only
         # leave random after about 5M: N = 3 gets the paper's own budget, 60,000 episodes of
-        # 50 steps (docs/results/push_1m). N = 6 keeps 3M: nothing learns there up to 10M.
-        cell_timesteps={("push", 3): 9_000_000, ("push", 6): 3_000_000},
+        # 50 steps (docs/results/push_1m). On push N = 6 the shared learning rate learns
+        # nothing up to 10M, the state vectors included; SB3's default 3e-4, chosen on the
+        # state vectors only as the shared values were, learns it by 10M (docs/results/push_1m).
+        cell_timesteps={("push", 3): 9_000_000, ("push", 6): 10_000_000},
+        cell_ppo={("push", 6): {"learning_rate": 3e-4}},
     ),
     "large": Tier(
         "large",
@@ -257,7 +289,7 @@ def _args(
         eval_deterministic=tier.eval_deterministic,
         checkpoints=max(CHECKPOINTS, math.ceil(tier.budget(task, n) / CHECKPOINT_EVERY)),
         progress=False,
-        ppo=tier.ppo,
+        ppo=tier.ppo_of(task, n),
     )
 
 

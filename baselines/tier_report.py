@@ -4,12 +4,10 @@ paper's numbers, checks), ``curves.png`` and ``summary.json``, written from the 
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from baselines.config import PPOConfig
 from baselines.report import (
     Reference,
     claims,
@@ -116,7 +114,7 @@ def _vmpe_body(
         "noise on" + _deterministic_text(results, tier),
         f"- reward: {first.get('reward_convention', '')}",
         "- the paper trained MADDPG for 60,000 episodes; ours is parameter-shared PPO with "
-        "one set of hyperparameters for all representations: " + _ppo_text(tier.ppo),
+        "one set of hyperparameters for all representations: " + tier.ppo_text(),
         "",
         "## Table I layout: final metric, ours / paper",
         "",
@@ -156,8 +154,7 @@ def _football_body(
         f"- reward: {first.get('reward_convention', '')}",
         "- images: the CNN and the detector see the super mini-map drawn as an RGB image "
         "(docs/football.md); the paper's CNN saw rendered frames, and its detector was a YOLOv3",
-        "- PPO: one set of hyperparameters for both representations, vmpe's: "
-        + _ppo_text(tier.ppo),
+        "- PPO: one set of hyperparameters for both representations, vmpe's: " + tier.ppo_text(),
         "",
         "## Table III layout: the best evaluation's score difference, ours / paper",
         "",
@@ -269,7 +266,3 @@ def _blank_table(results: list[dict[str, Any]], tier: Tier) -> list[str]:
         "column is its own runs.",
         "",
     ]
-
-
-def _ppo_text(ppo: PPOConfig) -> str:
-    return ", ".join(f"{f.name}={getattr(ppo, f.name)}" for f in dataclasses.fields(ppo))

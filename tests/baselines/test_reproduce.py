@@ -125,9 +125,9 @@ def test_before_any_run_the_report_says_what_the_tier_records(
 def test_the_paper_tier_gives_push_its_own_budgets_for_every_run_of_the_cell(
     tmp_path: Path,
 ) -> None:
-    """Push N = 3 at the paper's 9M agent-steps, push N = 6 at 3M, every other cell at 1M; the
+    """Push N = 3 at the paper's 9M agent-steps, push N = 6 at 10M, every other cell at 1M; the
     same for every representation of a cell and for its Table II runs."""
-    expected = {("push", 3): 9_000_000, ("push", 6): 3_000_000}
+    expected = {("push", 3): 9_000_000, ("push", 6): 10_000_000}
     runs = plan(TIERS["paper"], tmp_path)
     budgets: dict[tuple[str, int], set[int]] = {}
     for args in runs:
@@ -137,3 +137,36 @@ def test_the_paper_tier_gives_push_its_own_budgets_for_every_run_of_the_cell(
         assert seen == {expected.get(cell, 1_000_000)}, cell
     table2_push = [a for a in runs if a.task == "push" and (a.drop_rate > 0 or a.unseen == "blank")]
     assert len(table2_push) == 21 and {a.timesteps for a in table2_push} == {9_000_000}
+
+
+def test_a_cell_s_own_ppo_values_reach_every_run_of_that_cell_and_no_other(
+    tmp_path: Path,
+) -> None:
+    """The paper tier's push N = 6 trains every representation with learning rate 3e-4; every
+    other run keeps the shared PPOConfig."""
+    tier = TIERS["paper"]
+    push6, others = [], []
+    for args in plan(tier, tmp_path):
+        (push6 if (args.task, args.agents) == ("push", 6) else others).append(args)
+    assert len(push6) == 15
+    assert {a.ppo for a in push6} == {dataclasses.replace(tier.ppo, learning_rate=3e-4)}
+    assert {a.ppo for a in others} == {tier.ppo}
+    assert tier.ppo_text().endswith("; push N=6: learning_rate=0.0003 (every representation alike)")
+    assert "(every representation alike)" not in TIERS["cpu"].ppo_text()
+
+
+def test_a_cell_s_ppo_value_for_a_field_that_does_not_exist_is_refused_by_name() -> None:
+    with pytest.raises(
+        ValueError, match=r"\['lr'\], which are not PPOConfig fields.*learning_rate"
+    ):
+        dataclasses.replace(BOTH, cell_ppo={("navigation", 3): {"lr": 3e-4}})
+
+
+def test_the_report_names_a_cell_s_own_ppo_values(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    tier = dataclasses.replace(BOTH, cell_ppo={("navigation", 3): {"learning_rate": 3e-4}})
+    reproduce(tier, Path("out"), jobs=1, log=io.StringIO(), report_only=True)
+    report = Path("out", "results.md").read_text()
+    assert "; navigation N=3: learning_rate=0.0003 (every representation alike)" in report
