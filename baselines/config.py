@@ -134,7 +134,11 @@ DEVICES = ("auto", "cpu", "cuda")
 
 @dataclass(frozen=True)
 class PPOConfig:
-    """PPO hyperparameters, the same for every representation and task.
+    """PPO hyperparameters, the same for every representation.
+
+    A tier may give one ``(task, N)`` cell its own values of some fields, for all of that cell's
+    representations alike (``reproduce.Tier.cell_ppo``: the paper tier's push N = 6 learning
+    rate).
 
     ``num_arenas`` arenas of N agents give ``num_arenas * N`` slots; a rollout is ``n_steps``
     steps of every slot (one 25-step episode of each arena; half of push's 50-step episode,
@@ -142,7 +146,8 @@ class PPOConfig:
 
     The values were chosen on the ground-truth state vectors only (a reference outside the
     comparison), never on the four representations, so none of them is favoured; how they were
-    chosen: docs/results/cpu_tier/README.md.
+    chosen: docs/results/cpu_tier/README.md. The same rule chose push N = 6's learning rate:
+    docs/results/push_1m/README.md.
 
     Rollout shape: 32 arenas x 25 steps (one episode of each arena per rollout), for every
     representation alike. Before issue 14 it was 8 arenas x 100 steps: the same 2,400
