@@ -198,7 +198,8 @@ TIERS: dict[str, Tier] = {
         # leave random after about 5M: N = 3 gets the paper's own budget, 60,000 episodes of
         # 50 steps (docs/results/push_1m). On push N = 6 the shared learning rate learns
         # nothing up to 10M, the state vectors included; SB3's default 3e-4, chosen on the
-        # state vectors only as the shared values were, learns it by 10M (docs/results/push_1m).
+        # state vectors only as the shared values were, learns it by 10M on 2 of 3 seeds
+        # (docs/results/push_1m).
         cell_timesteps={("push", 3): 9_000_000, ("push", 6): 10_000_000},
         cell_ppo={("push", 6): {"learning_rate": 3e-4}},
     ),
