@@ -1,24 +1,24 @@
 """How much better than random can a team do on cooperative push in one episode (50 steps)?
 
 Run: ``.venv/bin/python scripts/push_scripted_policy.py [--episodes 100] [--agents 3]
-[--drop-rate 0.1] [--unseen keep|blank] [--latest-frame-only] [--max-cycles 100]``.
+[--drop-rate 0.1] [--unseen keep|blank] [--latest-frame-only] [--max-cycles 100] [--k 7]``.
 
 ``scripted``: a hand-written policy that sees the true positions. Each agent heads for the point
 just behind the ball (on the far side from the target), going around the ball when it is on the
 wrong side, and pushes towards the target once it is there. ``tracklets``: the same pusher, each
 agent reading its own, the ball's and the target's positions from its semantic-tracklet
 observation (as ``baselines`` trains on: ``make_env``, the ``k`` and ``history`` of
-``PPOConfig``, on the rendered image), mapped back to the world by the camera; it shows whether
-the tracklets hold what the task needs. Each position comes from the newest frame of the node's
-history that shows the object: the latest frame, except under ``--unseen blank``, where a frame
-whose detection was dropped is zeros and an older frame is read (``--latest-frame-only`` reads
-the latest frame alone: an agent that finds itself, the ball or the target missing there stays
-still). ``--drop-rate`` and ``--unseen`` are the tracklet wrapper's options (Table II's study);
-these options change only the ``tracklets`` row. The two pushers and a uniformly random policy
-play the same episodes (``reset(seed=e)`` for ``e`` in ``0 .. episodes - 1``). Printed: the
-episode reward in the paper's convention (the team reward summed over the episode's steps and
-over the N agents), mean and std over episodes, and the ball's distance to the target at the
-start and at the end.
+``PPOConfig``, or the ``k`` of ``--k``, on the rendered image), mapped back to the world by the
+camera; it shows whether the tracklets hold what the task needs. Each position comes from the
+newest frame of the node's history that shows the object: the latest frame, except under
+``--unseen blank``, where a frame whose detection was dropped is zeros and an older frame is read
+(``--latest-frame-only`` reads the latest frame alone: an agent that finds itself, the ball or
+the target missing there stays still). ``--drop-rate``, ``--unseen`` and ``--k`` are the tracklet
+wrapper's options (Table II's study uses the first two); these options change only the
+``tracklets`` row. The two pushers and a uniformly random policy play the same episodes
+(``reset(seed=e)`` for ``e`` in ``0 .. episodes - 1``). Printed: the episode reward in the
+paper's convention (the team reward summed over the episode's steps and over the N agents),
+mean and std over episodes, and the ball's distance to the target at the start and at the end.
 """
 
 from __future__ import annotations
@@ -104,13 +104,18 @@ def tracklet_actions(
 
 
 def make_env(
-    agents: int, drop_rate: float = 0.0, unseen: str = "keep", max_cycles: int | None = None
+    agents: int,
+    drop_rate: float = 0.0,
+    unseen: str = "keep",
+    max_cycles: int | None = None,
+    k: int | None = None,
 ) -> SemanticTrackletWrapper:
-    """Push with the tracklet wrapper at the baselines' ``k`` and ``history`` (``PPOConfig``)."""
+    """Push with the tracklet wrapper at the baselines' ``history`` and ``k`` (``PPOConfig``;
+    ``k`` if given)."""
     ppo = PPOConfig()
     return SemanticTrackletWrapper(
         cooperative_push_v1.parallel_env(N=agents, max_cycles=max_cycles),
-        k=ppo.k,
+        k=ppo.k if k is None else k,
         history=ppo.history,
         drop_rate=drop_rate,
         unseen=unseen,
@@ -125,9 +130,10 @@ def play(
     unseen: str = "keep",
     latest_frame_only: bool = False,
     max_cycles: int | None = None,
+    k: int | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Paper-convention episode rewards and the ball's start and end distances to the target."""
-    env = make_env(agents, drop_rate, unseen, max_cycles)
+    env = make_env(agents, drop_rate, unseen, max_cycles, k)
     frames = 1 if latest_frame_only else env.history
     core = env.unwrapped.core
     radius = core.scenario.agent_radius
@@ -162,12 +168,15 @@ def main() -> None:
     parser.add_argument(
         "--max-cycles", type=int, default=None, help="steps per episode (default: the task's own)"
     )
+    parser.add_argument(
+        "--k", type=int, default=None, help="tracklets only: nearest objects (default: PPOConfig's)"
+    )
     args = parser.parse_args()
     print(
         f"cooperative_push_v1 N={args.agents}, "
         f"{args.max_cycles or EPISODE_STEPS['push']}-step episodes, "
         f"{args.episodes} episodes (seeds 0..), "
-        f"drop rate {args.drop_rate:g}, unseen {args.unseen}"
+        f"drop rate {args.drop_rate:g}, unseen {args.unseen}, k {args.k or PPOConfig().k}"
         + (", the tracklet pusher reads the latest frame only" if args.latest_frame_only else "")
     )
     print("| policy | episode reward (paper convention) | ball to target: start -> end |")
@@ -181,6 +190,7 @@ def main() -> None:
             args.unseen,
             args.latest_frame_only,
             args.max_cycles,
+            args.k,
         )
         print(
             f"| {policy} | {rewards.mean():.1f} ± {rewards.std():.1f} "

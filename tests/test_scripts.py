@@ -79,6 +79,22 @@ def test_a_scripted_pusher_beats_random_on_push() -> None:
         assert end < start - 0.2, rows  # the ball gets closer to the target
 
 
+def test_at_six_agents_the_tracklet_pusher_needs_every_object_in_its_graph() -> None:
+    """Push N = 6 has 8 objects: an agent's graph of itself and its K = 6 nearest leaves the
+    target out once the team gathers at the ball, and the tracklet pusher stalls; at K = 7 it
+    pushes (100 episodes: -681.2 and -412.0 against random's -704.8)."""
+    scores = {}
+    for k in ("6", "7"):
+        out = run_script(
+            "scripts/push_scripted_policy.py", "--episodes", "10", "--agents", "6", "--k", k
+        )
+        assert out.splitlines()[0].endswith(f"k {k}"), out
+        rows = {r[0]: r[1:] for r in table_rows(out)}
+        scores[k] = float(rows["tracklets"][0].split(" ± ")[0])
+        random = float(rows["random"][0].split(" ± ")[0])
+    assert scores["7"] > scores["6"] + 100.0 and scores["7"] > random + 100.0, (scores, random)
+
+
 def test_the_scripted_pusher_reads_past_blanked_frames() -> None:
     """With detections dropped and blanked (Table II's ``--unseen blank``), the tracklet pusher
     reads each object from the newest frame that shows it and still pushes the ball; reading
