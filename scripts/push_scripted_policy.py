@@ -176,7 +176,8 @@ def main() -> None:
         f"cooperative_push_v1 N={args.agents}, "
         f"{args.max_cycles or EPISODE_STEPS['push']}-step episodes, "
         f"{args.episodes} episodes (seeds 0..), "
-        f"drop rate {args.drop_rate:g}, unseen {args.unseen}, k {args.k or PPOConfig().k}"
+        f"drop rate {args.drop_rate:g}, unseen {args.unseen}, "
+        f"k {PPOConfig().k if args.k is None else args.k}"
         + (", the tracklet pusher reads the latest frame only" if args.latest_frame_only else "")
     )
     print("| policy | episode reward (paper convention) | ball to target: start -> end |")
