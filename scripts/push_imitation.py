@@ -1,7 +1,8 @@
 """Can the baselines' networks represent a good push policy from tracklets? Imitation says.
 
 Run: ``.venv/bin/python scripts/push_imitation.py [--episodes 200] [--epochs 30] [--agents 3]
-[--test-episodes 100]``.
+[--test-episodes 100] [--k K]`` (``--k``: the tracklet graph's nearest objects, default
+``PPOConfig.k``).
 
 PPO from tracklets stays at random level on cooperative push N = 3 where PPO from the state
 vectors learns (docs/results/paper/README.md). This separates the network from the learning:
@@ -127,9 +128,10 @@ def main() -> None:
     parser.add_argument("--epochs", type=int, default=30)
     parser.add_argument("--agents", type=int, default=3)
     parser.add_argument("--test-episodes", type=int, default=100)
+    parser.add_argument("--k", type=int, default=None, help="default: PPOConfig.k")
     ns = parser.parse_args()
     torch.manual_seed(0)
-    env = make_env(ns.agents)
+    env = make_env(ns.agents, k=ns.k)
     radius = env.unwrapped.core.scenario.agent_radius
     train_seeds = range(ns.episodes)
     test_seeds = range(HELD_OUT_SEED, HELD_OUT_SEED + ns.test_episodes)
@@ -153,7 +155,7 @@ def main() -> None:
         "State+MLP": Imitator(VectorMLP(state_space), "state"),
     }
     print(
-        f"cooperative_push_v1 N={ns.agents}: imitating the scripted pusher "
+        f"cooperative_push_v1 N={ns.agents}, k={env.k}: imitating the scripted pusher "
         f"({len(data[3]):,} agent-steps from {ns.episodes} episodes, {ns.epochs} epochs); "
         f"{ns.test_episodes} held-out episodes"
     )

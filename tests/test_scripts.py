@@ -231,3 +231,12 @@ def test_push_imitation_prints_each_network_beside_the_pusher_and_random() -> No
     ], out
     for name in ("Tracklets+GCN imitation", "Tracklets+MLP imitation", "State+MLP imitation"):
         assert all(0.0 <= float(v) <= 1.0 for v in rows[name][:2]), out
+
+
+def test_push_imitation_builds_its_tracklet_graphs_with_the_k_given() -> None:
+    out = run_script(
+        "scripts/push_imitation.py",
+        *("--agents", "6", "--k", "7", "--episodes", "2", "--epochs", "1", "--test-episodes", "1"),
+    )
+    assert "cooperative_push_v1 N=6, k=7:" in out, out
+    assert len(table_rows(out)) == 5, out
