@@ -210,8 +210,10 @@ class TrainArgs:
         max_minutes: stop training after this wall time (0: no limit); the run then ends early.
         progress: show a progress bar.
         device: ``auto`` (a GPU where torch sees one, else the CPU), ``cpu`` or ``cuda``.
-        threads: torch threads for the PPO updates (0: every core); rollouts always use one,
-            since the env work is single-threaded. How a run is executed, not what it is:
+        threads: torch threads for the PPO updates (0: every core for the CNN, one for the MLP
+            and GCN networks, whichever trains faster; ``baselines.train.update_threads``);
+            rollouts always use one, since the env work is single-threaded. How a run is
+            executed, not what it is:
             neither this nor ``device`` is part of :meth:`identity`. It does change the last
             bits of the update's float sums, and from there the run: the same run with 1 and 2
             update threads gives other scores after its first evaluations (equal in
@@ -363,7 +365,9 @@ def check_args(args: TrainArgs) -> None:
         )
     check_engine(args.engine, args.address, args.num_env_runners)
     if args.threads < 0:
-        raise ValueError(f"--threads must be >= 0 (0: every core), got {args.threads}")
+        raise ValueError(
+            f"--threads must be >= 0 (0: every core for the CNN, one otherwise), got {args.threads}"
+        )
     if not 0 <= args.env_workers <= args.ppo.num_arenas:
         raise ValueError(
             f"--env-workers must be in 0..{args.ppo.num_arenas} (0: one per core; at most one per "

@@ -6,7 +6,8 @@ Example::
 
 Steps: (1) ``baselines.train`` with ``--repr tracklets --arch gcn`` on ``navigation`` N=3 for a
 fixed agent-step budget (``--timesteps``; the scores do not depend on the machine's speed, and
-the same command gives them bit for bit with the same update threads and CPU type;
+the same command gives them bit for bit on the same CPU type, its GCN updating on one thread
+by default;
 ``--minutes`` can cap the wall time instead); (2) evaluation of the trained team and of a
 uniformly random policy on the same episodes; (3) ``curve.png``, the learning curve with the
 random policy's level; (4) ``trained.gif`` and ``random.gif``, one episode each, the tracks and
@@ -46,8 +47,8 @@ class MainJobArgs:
         seed: training seed.
         episodes: evaluation episodes for the trained-vs-random comparison.
         device: ``auto``, ``cpu`` or ``cuda``.
-        threads: torch threads for the PPO updates (0: every core; 1 on a busy machine, where
-            a second thread waits for a core that other jobs hold).
+        threads: torch threads for the PPO updates (0: one, the default of every GCN run,
+            ``baselines.train.update_threads``; more change the run's last bits).
         env_workers: processes that step the training arenas (``TrainArgs.env_workers``; 0:
             one per core; the command line's default); the scores do not depend on it.
     """
@@ -159,7 +160,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--episodes", type=int, default=d.episodes)
     p.add_argument("--device", choices=DEVICES, default=d.device, help="auto: a GPU if any")
     p.add_argument(
-        "--threads", type=int, default=d.threads, help="torch threads for updates (0: all cores)"
+        "--threads",
+        type=int,
+        default=d.threads,
+        help="torch threads for updates (0: one, the default of every GCN run)",
     )
     p.add_argument(
         "--env-workers",

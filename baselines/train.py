@@ -162,8 +162,14 @@ class UpdateThreads(BaseCallback):
 
 
 def update_threads(args: TrainArgs) -> int:
-    """The run's update threads: ``args.threads``, or every core this process may use."""
-    return args.threads or available_cores()
+    """The run's update threads: ``args.threads``; by default (0) every core this process may
+    use for the CNN and one for the MLP and GCN networks."""
+    if args.threads:
+        return args.threads
+    # The MLP and GCN updates are small matrix products that lose more to a second thread's
+    # synchronisation than they gain: on one thread State+MLP trains 1.46x, Tracklets+MLP 1.25x
+    # and Tracklets+GCN 1.05x faster, the CNNs 0.73x (docs/benchmarks.md, 2026-12-24).
+    return available_cores() if args.arch == "cnn" else 1
 
 
 def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: str) -> dict:
@@ -370,7 +376,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--device", choices=DEVICES, default=d.device, help="auto: a GPU if any")
     p.add_argument(
-        "--threads", type=int, default=d.threads, help="torch threads for updates (0: all cores)"
+        "--threads",
+        type=int,
+        default=d.threads,
+        help="torch threads for updates (0: every core for the CNN, one for MLP and GCN)",
     )
     p.add_argument(
         "--env-workers",

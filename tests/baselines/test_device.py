@@ -3,6 +3,7 @@ and the update threads apply to updates only."""
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import pytest
@@ -10,10 +11,10 @@ import torch
 from baselines_testing import tiny_args
 
 from baselines.checkpoints import load_model
-from baselines.config import check_args
+from baselines.config import available_cores, check_args
 from baselines.evaluate import evaluate
 from baselines.policies import resolve_device
-from baselines.train import UpdateThreads, main, run
+from baselines.train import UpdateThreads, main, run, update_threads
 
 
 def test_auto_resolves_to_the_cpu_where_torch_sees_no_gpu() -> None:
@@ -57,3 +58,14 @@ def test_updates_use_the_update_threads_and_rollouts_one() -> None:
     finally:
         torch.set_num_threads(before)
     assert seen == [2, 1]
+
+
+@pytest.mark.parametrize("arch", ["cnn", "mlp", "gcn"])
+def test_default_update_threads_are_every_core_for_the_cnn_and_one_otherwise(
+    tmp_path: Path, arch: str
+) -> None:
+    repr_ = "pixels" if arch == "cnn" else "tracklets"
+    default = tiny_args(tmp_path, repr=repr_, arch=arch)
+    assert default.threads == 0
+    assert update_threads(default) == (available_cores() if arch == "cnn" else 1)
+    assert update_threads(dataclasses.replace(default, threads=3)) == 3
