@@ -213,11 +213,11 @@ class TrainArgs:
         threads: torch threads for the PPO updates (0: every core for the CNN, one for the MLP
             and GCN networks, whichever trains faster; ``baselines.train.update_threads``);
             rollouts always use one, since the env work is single-threaded. How a run is
-            executed, not what it is:
-            neither this nor ``device`` is part of :meth:`identity`. It does change the last
-            bits of the update's float sums, and from there the run: the same run with 1 and 2
-            update threads gives other scores after its first evaluations (equal in
-            distribution, not bit for bit; docs/results/main_job).
+            executed, not what it is: neither this nor ``device`` is part of
+            :meth:`identity`. It does change the last bits of the update's float sums, and
+            from there the run: the same run with 1 and 2 update threads gives other scores
+            after its first evaluations (equal in distribution, not bit for bit;
+            docs/results/main_job).
         env_workers: processes that step the training arenas during rollouts, each a block of
             them (``baselines.workers.ShardedVecEnv``; 0: one per core, at most one per arena;
             1: in this process): the same run, bit for bit, with the env work spread over the
