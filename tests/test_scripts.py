@@ -210,11 +210,17 @@ def test_update_cost_benchmark_prints_a_row_per_chosen_baseline() -> None:
     )
     rows = table_rows(out)
     assert [r[0] for r in rows] == ["Tracklets+GCN", "State+MLP"], out
-    for _, seconds, per_1000, rate, hours in rows:
+    for _, threads, seconds, per_1000, rate, hours, gflop, product_rate, floor in rows:
+        assert threads == "1"  # baselines.train's default for the MLP and GCN
         per_step = float(seconds) / 2400  # 32 arenas x 3 agents x 25 steps
         assert float(per_1000.replace(",", "")) == pytest.approx(per_step * 1e6, rel=0.05)
         assert float(rate.replace(",", "")) == pytest.approx(1 / per_step, rel=0.05)
         assert float(hours) == pytest.approx(per_step * 18e6 / 3600, rel=0.05, abs=0.06)
+        assert float(gflop) > 0.1
+        floor_ms = float(floor.replace(",", ""))
+        assert floor_ms == pytest.approx(float(gflop) / float(product_rate) * 1e3, rel=0.05, abs=1)
+        # The products cannot beat a plain product's rate, so their time is under the update's.
+        assert floor_ms < float(per_1000.replace(",", ""))
 
 
 def test_push_imitation_prints_each_network_beside_the_pusher_and_random() -> None:
