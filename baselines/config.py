@@ -137,7 +137,7 @@ class PPOConfig:
     """PPO hyperparameters, the same for every representation.
 
     A tier may give one ``(task, N)`` cell its own values of some fields, for all of that cell's
-    representations alike (``reproduce.Tier.cell_ppo``: the paper tier's push N = 6 learning
+    representations alike (``tiers.Tier.cell_ppo``: the paper tier's push N = 6 learning
     rate).
 
     ``num_arenas`` arenas of N agents give ``num_arenas * N`` slots; a rollout is ``n_steps``

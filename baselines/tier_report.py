@@ -22,7 +22,7 @@ from baselines.report import (
 from baselines.results import write_json
 
 if TYPE_CHECKING:
-    from baselines.reproduce import Tier
+    from baselines.tiers import Tier
 
 
 def write_report(

@@ -140,7 +140,8 @@ def test_main_job_cli(tmp_path: Path) -> None:
 
 
 def test_random_reference_replays_the_runs_evaluation_episodes() -> None:
-    from baselines.reproduce import TIERS, random_reference
+    from baselines.reproduce import random_reference
+    from baselines.tiers import TIERS
 
     tier = TIERS["smoke"]
     first, second = random_reference(tier, repeats=2), random_reference(tier, repeats=2)
@@ -172,7 +173,8 @@ def test_finished_runs_from_before_a_new_field_are_reused(tmp_path: Path) -> Non
 def test_plan_estimates_every_run_of_the_paper_tier(tmp_path: Path) -> None:
     import io
 
-    from baselines.reproduce import TIERS, plan, print_plan
+    from baselines.reproduce import print_plan
+    from baselines.tiers import TIERS, plan
 
     log = io.StringIO()
     hours = print_plan(TIERS["paper"], tmp_path, jobs=1, log=log)

@@ -56,7 +56,7 @@ def test_baselines_imports_no_football() -> None:
 
 
 def test_football_tier_plan(tmp_path: Path) -> None:
-    from baselines.reproduce import TIERS, plan
+    from baselines.tiers import TIERS, plan
 
     runs = plan(TIERS["football"], tmp_path)
     assert len(runs) == 2 * 2 * 3  # two cells, Tracklets+GCN and None+CNN, three seeds

@@ -11,7 +11,8 @@ from pathlib import Path
 import pytest
 from baselines_testing import REPO
 
-from baselines.reproduce import TIERS, reproduce
+from baselines.reproduce import reproduce
+from baselines.tiers import TIERS
 
 RECORD_FILES = ("results.json", "evaluations.csv")
 REPORT_FILES = ("results.md", "summary.json", "curves.png")

@@ -12,7 +12,8 @@ import pytest
 
 from baselines.config import PPOConfig
 from baselines.evaluate import evaluate
-from baselines.reproduce import Tier, reproduce
+from baselines.reproduce import reproduce
+from baselines.tiers import Tier
 
 TINY = Tier(
     "football_tiny",

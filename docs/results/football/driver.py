@@ -13,7 +13,8 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from baselines.reproduce import TIERS, finished, plan
+from baselines.reproduce import finished
+from baselines.tiers import TIERS, plan
 from baselines.train import run
 
 STREAMS = {"gcn": "Tracklets+GCN", "cnn": "None+CNN"}

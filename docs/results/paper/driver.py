@@ -27,7 +27,8 @@ import sys
 from pathlib import Path
 
 import baselines.reproduce as rp
-from baselines.reproduce import TIERS, reproduce
+from baselines.reproduce import reproduce
+from baselines.tiers import TIERS
 
 rp.available_cores = lambda: 1  # updates on one thread: the machine is shared (how, not what)
 

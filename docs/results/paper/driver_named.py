@@ -23,7 +23,9 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from baselines.reproduce import TIERS, finished, plan, run_one, to_dict
+from baselines.config import to_dict
+from baselines.reproduce import finished, run_one
+from baselines.tiers import TIERS, plan
 
 if __name__ == "__main__":
     out = Path("docs/results/paper")
