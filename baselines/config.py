@@ -42,7 +42,7 @@ VMPE_TASKS: tuple[str, ...] = tuple(SHORT_NAMES)
 
 EPISODE_STEPS: dict[str, int] = {
     **{
-        task: getattr(vmpe, module).raw_env.scenario_cls.episode_steps
+        task: getattr(vmpe, module).parallel_env.scenario_cls.episode_steps
         for task, module in SHORT_NAMES.items()
     },
     **{task: steps for task, (_, steps) in FOOTBALL_TASKS.items()},

@@ -120,9 +120,9 @@ class NavigationScenario(Scenario):
         return -cover - collisions
 
 
-class raw_env(VmpeParallelEnv):
+class parallel_env(VmpeParallelEnv):
     scenario_cls = NavigationScenario
     metadata: ClassVar[dict] = {**VmpeParallelEnv.metadata, "name": NavigationScenario.name}
 
 
-env, parallel_env = make_env_functions(raw_env, __doc__)
+raw_env, env = make_env_functions(parallel_env, __doc__)

@@ -100,9 +100,9 @@ class PushScenario(Scenario):
         return -2.0 * to_target - 0.1 * nearest + 0.1 * touching
 
 
-class raw_env(VmpeParallelEnv):
+class parallel_env(VmpeParallelEnv):
     scenario_cls = PushScenario
     metadata: ClassVar[dict] = {**VmpeParallelEnv.metadata, "name": PushScenario.name}
 
 
-env, parallel_env = make_env_functions(raw_env, __doc__)
+raw_env, env = make_env_functions(parallel_env, __doc__)

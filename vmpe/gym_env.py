@@ -44,7 +44,7 @@ class CentralisedEnv(gym.Env):
     }
 
     def __init__(self, task: str, **kwargs: Any) -> None:
-        self.par_env: VmpeParallelEnv = task_module(task).raw_env(**kwargs)
+        self.par_env: VmpeParallelEnv = task_module(task).parallel_env(**kwargs)
         self.metadata = {**self.metadata, "name": self.par_env.metadata["name"]}
         self.render_mode = self.par_env.render_mode
         agents = self.par_env.possible_agents

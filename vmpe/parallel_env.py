@@ -112,8 +112,8 @@ def make_scenario(
 
 
 class VmpeParallelEnv(ParallelEnv):
-    """A vmpe task as a PettingZoo ``ParallelEnv``. Each task module subclasses it as ``raw_env``,
-    whose docstring is the task's card (see :func:`make_env_functions`).
+    """A vmpe task as a PettingZoo ``ParallelEnv``. Each task module subclasses it as
+    ``parallel_env``, whose docstring is the task's card (see :func:`make_env_functions`).
 
     Args:
         N: team size (number of learning agents), default 3.
@@ -312,24 +312,29 @@ class VmpeAECWrapper(parallel_to_aec_wrapper):
 
 
 def make_env_functions(
-    raw_env: type[VmpeParallelEnv], card: str
-) -> tuple[Callable[..., AECEnv], Callable[..., ParallelEnv]]:
-    """The ``env`` (AEC) and ``parallel_env`` constructors of a task module.
+    parallel_env: type[VmpeParallelEnv], card: str
+) -> tuple[Callable[..., AECEnv], Callable[..., AECEnv]]:
+    """The ``raw_env`` and ``env`` (AEC) constructors of a task module, PettingZoo's layout.
 
-    ``card`` (the module's docstring, from :func:`task_card`) becomes the docstring of
-    ``raw_env`` and of both constructors, so ``help()`` on any of them shows the task's card.
+    As in PettingZoo's own parallel-native envs, ``parallel_env`` is the ``ParallelEnv``
+    class, ``raw_env`` the AEC env without wrappers and ``env`` the AEC env with
+    ``OrderEnforcingWrapper``. ``card`` (the module's docstring, from :func:`task_card`)
+    becomes the docstring of all three, so ``help()`` on any of them shows the task's card.
     """
 
+    def raw_env(**kwargs: Any) -> AECEnv:
+        return VmpeAECWrapper(parallel_env(**kwargs))
+
     def env(**kwargs: Any) -> AECEnv:
-        return OrderEnforcingWrapper(VmpeAECWrapper(raw_env(**kwargs)))
+        return OrderEnforcingWrapper(raw_env(**kwargs))
 
-    def parallel_env(**kwargs: Any) -> ParallelEnv:
-        return raw_env(**kwargs)
-
-    raw_env.__doc__ = card
-    env.__doc__ = (
-        "The task as a PettingZoo AEC env (the parallel env through ``parallel_to_aec``'s "
-        f"wrapper, with each action checked at its agent's ``step``).\n\n{card}"
+    aec = (
+        "the parallel env through ``parallel_to_aec``'s wrapper, each action checked at its "
+        "agent's ``step``"
     )
-    parallel_env.__doc__ = f"The task as a PettingZoo ``ParallelEnv``.\n\n{card}"
-    return env, parallel_env
+    parallel_env.__doc__ = card
+    raw_env.__doc__ = f"The task as a PettingZoo AEC env without wrappers ({aec}).\n\n{card}"
+    env.__doc__ = (
+        f"The task as a PettingZoo AEC env ({aec}), in ``OrderEnforcingWrapper``.\n\n{card}"
+    )
+    return raw_env, env

@@ -158,9 +158,9 @@ def _norm(v: np.ndarray) -> np.ndarray:
     return np.maximum(np.sqrt(v[..., 0] ** 2 + v[..., 1] ** 2), 1e-9)[..., None]
 
 
-class raw_env(VmpeParallelEnv):
+class parallel_env(VmpeParallelEnv):
     scenario_cls = PreyPredatorScenario
     metadata: ClassVar[dict] = {**VmpeParallelEnv.metadata, "name": PreyPredatorScenario.name}
 
 
-env, parallel_env = make_env_functions(raw_env, __doc__)
+raw_env, env = make_env_functions(parallel_env, __doc__)

@@ -66,7 +66,7 @@ class VmpeVecEnv(VecEnv):
         if num_envs < 1:
             raise ValueError(f"{who}: num_envs must be a positive int, got {num_envs!r}")
         check_common_args(who, max_cycles, obs_type, render_mode, continuous_actions)
-        scenario = make_scenario(who, module.raw_env.scenario_cls, N, task_kwargs)
+        scenario = make_scenario(who, module.parallel_env.scenario_cls, N, task_kwargs)
         self.core = BatchedCore(scenario, int(num_envs), image_size)
         self.task = module.__name__.removeprefix("vmpe.")
         self.num_arenas = int(num_envs)
@@ -83,7 +83,7 @@ class VmpeVecEnv(VecEnv):
         self._actions: np.ndarray | None = None
         self._viewer: Viewer | None = None
         super().__init__(self.num_arenas * self.num_agents, obs_space, act_space)
-        self.metadata = {**module.raw_env.metadata, **self.metadata}
+        self.metadata = {**module.parallel_env.metadata, **self.metadata}
 
     @property
     def palette(self) -> dict[str, tuple[int, int, int]]:

@@ -29,13 +29,14 @@ def test_help_of_raw_env_parallel_env_and_env_shows_the_card(task: str) -> None:
 
 @pytest.mark.parametrize("task", MODULES)
 def test_the_cards_arguments_are_the_constructors_with_their_defaults(task: str) -> None:
-    raw_env = MODULES[task].raw_env
+    parallel_env = MODULES[task].parallel_env
     documented = {
-        name: ast.literal_eval(d.strip().strip("`")) for name, d in ROW.findall(raw_env.__doc__)
+        name: ast.literal_eval(d.strip().strip("`"))
+        for name, d in ROW.findall(parallel_env.__doc__)
     }
     defaults = {
         name: p.default
-        for cls_init in (VmpeParallelEnv.__init__, raw_env.scenario_cls.__init__)
+        for cls_init in (VmpeParallelEnv.__init__, parallel_env.scenario_cls.__init__)
         for name, p in inspect.signature(cls_init).parameters.items()
         if p.default is not inspect.Parameter.empty
     }

@@ -37,7 +37,7 @@ def test_episode_lengths_are_the_papers() -> None:
         (prey_predator_v1, 25),
         (cooperative_push_v1, 50),
     ):
-        assert module.raw_env.scenario_cls.episode_steps == steps
+        assert module.parallel_env.scenario_cls.episode_steps == steps
         assert module.parallel_env().max_cycles == steps
         assert f"(default {steps}" in module.__doc__
 

@@ -44,7 +44,7 @@ def test_register_all_is_idempotent() -> None:
 def test_pettingzoo_make_parallel(env_id: str) -> None:
     env = pettingzoo.make("parallel", env_id, N=6)
     assert isinstance(env, ParallelEnv)
-    assert isinstance(env.unwrapped, MODULES[GYM_IDS[env_id]].raw_env)
+    assert isinstance(env.unwrapped, MODULES[GYM_IDS[env_id]].parallel_env)
     assert env.possible_agents == [f"agent_{i}" for i in range(6)]
     parallel_api_test(env, num_cycles=30)
 

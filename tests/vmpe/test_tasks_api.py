@@ -21,6 +21,7 @@ from pettingzoo.test import (
     seed_test,
     state_test,
 )
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 from vmpe_testing import MODULES, TASKS, make, noop
 
 GRID = [
@@ -131,11 +132,25 @@ def test_state_obs_content(task: str) -> None:
 
 
 @pytest.mark.parametrize("task", TASKS)
+def test_constructors_follow_pettingzoos_layout(task: str) -> None:
+    # PettingZoo's own parallel-native envs: parallel_env is the ParallelEnv, raw_env the AEC
+    # env without wrappers, env the AEC env in OrderEnforcingWrapper.
+    mod = MODULES[task]
+    raw = mod.raw_env(N=3)
+    assert isinstance(raw, AECEnv) and not isinstance(raw, OrderEnforcingWrapper)
+    assert isinstance(raw.unwrapped, mod.parallel_env)
+    api_test(raw, num_cycles=10)
+    wrapped = mod.env(N=3)
+    assert isinstance(wrapped, OrderEnforcingWrapper)
+    assert isinstance(wrapped.unwrapped, mod.parallel_env)
+
+
+@pytest.mark.parametrize("task", TASKS)
 def test_metadata_and_names(task: str) -> None:
     mod = MODULES[task]
     env = mod.parallel_env(N=6)
     assert isinstance(env, ParallelEnv)
-    assert isinstance(env, mod.raw_env)
+    assert isinstance(env, mod.parallel_env)
     assert env.metadata["name"] == task
     assert set(env.metadata["render_modes"]) == {"human", "rgb_array"}
     assert env.metadata["render_fps"] > 0
