@@ -20,7 +20,9 @@ from football.gfootball_v0 import (
     GFOOTBALL_VERSION,
     SCENARIOS,
     FootballParallelEnv,
+    env,
     parallel_env,
+    raw_env,
     team_role_distance,
 )
 
@@ -29,6 +31,8 @@ __all__ = [
     "GFOOTBALL_VERSION",
     "SCENARIOS",
     "FootballParallelEnv",
+    "env",
     "parallel_env",
+    "raw_env",
     "team_role_distance",
 ]

@@ -7,6 +7,7 @@ engine's built-in AI, in one of the paper's scenarios (Liu et al., IROS 2021, Ta
 import football
 
 env = football.parallel_env("academy_3_vs_1_with_keeper", N=3)
+aec = football.env("academy_3_vs_1_with_keeper", N=3)  # the AEC version (raw_env: unwrapped)
 ```
 
 | | |
@@ -78,7 +79,10 @@ from typing import Any, ClassVar
 import cv2
 import numpy as np
 from gymnasium import spaces
-from pettingzoo import ParallelEnv
+from pettingzoo import AECEnv, ParallelEnv
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
+
+from vmpe.parallel_env import CheckedAECWrapper
 
 GFOOTBALL_VERSION = "2.10.2"
 """The gfootball release this adapter is written and tested against."""
@@ -418,7 +422,8 @@ class FootballParallelEnv(ParallelEnv):
                 f"{self.metadata['name']}: step() needs an action for every live agent; "
                 f"missing {missing}"
             )
-        raw, reward, done, _info = self._env.step([int(actions[a]) for a in self.possible_agents])
+        chosen = self.check_actions([actions[a] for a in self.agents], self.agents)
+        raw, reward, done, _info = self._env.step(chosen)
         reward = np.asarray(reward, np.float64).reshape(-1)
         if self._checkpoints is not None:
             reward = self._checkpoints(reward, raw)
@@ -432,6 +437,21 @@ class FootballParallelEnv(ParallelEnv):
         if done or truncated:
             self.agents = []
         return obs, rewards, terminations, truncations, infos
+
+    def check_actions(self, values: Sequence[Any], agents: Sequence[str]) -> list[int]:
+        """The actions ``values`` of ``agents`` as ints, or a ``ValueError`` naming the first bad
+        one: each must be an integer (``int``, numpy integer or a 0-d integer array) in
+        ``0..18``, an index into :data:`ACTION_NAMES`. Nothing is sent to the engine first."""
+        chosen = []
+        for agent, value in zip(agents, values, strict=True):
+            arr = np.asarray(value)
+            if arr.ndim != 0 or arr.dtype.kind not in "iu" or not 0 <= arr < len(ACTION_NAMES):
+                raise ValueError(
+                    f"{self.metadata['name']}.step: the action of {agent!r} must be an integer "
+                    f"in 0..{len(ACTION_NAMES) - 1} (football.ACTION_NAMES), got {value!r}"
+                )
+            chosen.append(int(arr))
+        return chosen
 
     def render(self) -> np.ndarray | None:
         """The latest observation image (``render_mode="rgb_array"``)."""
@@ -514,3 +534,18 @@ def parallel_env(
 ) -> FootballParallelEnv:
     """A :class:`FootballParallelEnv` (arguments: see the module's card)."""
     return FootballParallelEnv(scenario, N, **kwargs)
+
+
+def raw_env(
+    scenario: str = "academy_3_vs_1_with_keeper", N: int | None = None, **kwargs: Any
+) -> AECEnv:
+    """The adapter as a PettingZoo AEC env without wrappers: the parallel env through
+    ``parallel_to_aec``'s wrapper, each action checked at its agent's ``step``."""
+    return CheckedAECWrapper(parallel_env(scenario, N, **kwargs))
+
+
+def env(
+    scenario: str = "academy_3_vs_1_with_keeper", N: int | None = None, **kwargs: Any
+) -> AECEnv:
+    """The adapter as a PettingZoo AEC env: :func:`raw_env` in ``OrderEnforcingWrapper``."""
+    return OrderEnforcingWrapper(raw_env(scenario, N, **kwargs))

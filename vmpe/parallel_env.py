@@ -299,10 +299,12 @@ class VmpeParallelEnv(ParallelEnv):
         return state
 
 
-class VmpeAECWrapper(parallel_to_aec_wrapper):
+class CheckedAECWrapper(parallel_to_aec_wrapper):
     """PettingZoo's ``parallel_to_aec`` wrapper that checks each agent's action at its own
     ``step``: a bad action raises at once and is not stored, so the same agent can retry (the
-    plain wrapper stores it and fails at the cycle's end, on every retry)."""
+    plain wrapper stores it and fails at the cycle's end, on every retry). For any
+    ``ParallelEnv`` with a ``check_actions(values, agents)`` that raises ``ValueError`` (vmpe's
+    tasks, the GFootball adapter)."""
 
     def step(self, action: Any) -> None:
         agent = self.agent_selection
@@ -323,7 +325,7 @@ def make_env_functions(
     """
 
     def raw_env(**kwargs: Any) -> AECEnv:
-        return VmpeAECWrapper(parallel_env(**kwargs))
+        return CheckedAECWrapper(parallel_env(**kwargs))
 
     def env(**kwargs: Any) -> AECEnv:
         return OrderEnforcingWrapper(raw_env(**kwargs))

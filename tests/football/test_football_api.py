@@ -13,7 +13,9 @@ from football_testing import make
 from gfootball.env import config as gf_config
 from gfootball.env import football_action_set
 from gfootball.env import wrappers as gf_wrappers
-from pettingzoo.test import parallel_api_test
+from pettingzoo import AECEnv
+from pettingzoo.test import api_test, parallel_api_test
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
 import football
 
@@ -26,6 +28,36 @@ def test_parallel_api(scenario: str, n: int) -> None:
     parallel_api_test(env, num_cycles=60)
     assert env.possible_agents == [f"player_{i}" for i in range(n)]
     env.close()
+
+
+def test_aec_constructors_follow_pettingzoos_layout() -> None:
+    raw = football.raw_env("academy_3_vs_1_with_keeper", N=3, max_cycles=40)
+    assert isinstance(raw, AECEnv) and not isinstance(raw, OrderEnforcingWrapper)
+    assert isinstance(raw.unwrapped, football.FootballParallelEnv)
+    wrapped = football.env("academy_3_vs_1_with_keeper", N=3, max_cycles=40)
+    assert isinstance(wrapped, OrderEnforcingWrapper)
+    api_test(wrapped, num_cycles=40)
+    wrapped.close()
+
+
+@pytest.mark.parametrize("bad", [19, -1, 2.5, "a", None, True, np.array([1, 2])])
+def test_a_bad_action_names_the_allowed_ones_and_leaves_the_env_usable(bad: object) -> None:
+    env = make(max_cycles=5)
+    env.reset(seed=0)
+    actions = dict.fromkeys(env.agents, 0)
+    actions["player_1"] = bad
+    with pytest.raises(ValueError, match=r"'player_1' must be an integer in 0\.\.18"):
+        env.step(actions)
+    _, _, _, _, infos = env.step({a: np.int64(1) for a in env.agents})  # the same episode goes on
+    assert set(infos) == set(env.possible_agents)
+    aec = football.env(max_cycles=5)
+    aec.reset(seed=0)
+    with pytest.raises(ValueError, match="must be an integer"):
+        aec.step(bad)
+    aec.step(0)  # the same agent retries
+    assert aec.agent_selection == "player_1"
+    env.close()
+    aec.close()
 
 
 def test_spaces_are_built_once_and_shared() -> None:
