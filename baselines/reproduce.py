@@ -316,16 +316,22 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
     left = np.array([h for h, record in zip(hours, done, strict=True) if record is None])
     serial = float(np.nansum(left))
     missing = int(np.isnan(left).sum())
-    # Parallel runs share the cores: at best they gain min(jobs, cores) over one at a time.
-    shared = serial / min(jobs, available_cores())
+    # Parallel runs share the cores: at best they gain min(jobs, cores, runs left) over one at
+    # a time (one run left cannot be split between jobs).
+    shared = serial / max(1, min(jobs, available_cores(), todo))
     print(
-        f"estimated wall time of the {todo} runs to train: {serial:.1f} h one run at a time; "
+        f"estimated wall time of the {_runs(todo)} to train: {serial:.1f} h one run at a time; "
         f"with --jobs {jobs}, about {shared:.1f} h if the runs share the cores perfectly "
         f"(evaluation is counted at the training rate: an overestimate)"
-        + (f" ({missing} runs without a measured rate left out)" if missing else ""),
+        + (f" ({_runs(missing)} without a measured rate left out)" if missing else ""),
         file=log,
     )
     return serial
+
+
+def _runs(count: int) -> str:
+    """'1 run', '2 runs': a count with its noun."""
+    return f"{count} run" if count == 1 else f"{count} runs"
 
 
 def _progress(log: Any, i: int, total: int, r: dict[str, Any]) -> None:
