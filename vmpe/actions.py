@@ -55,7 +55,10 @@ def check_each_shape(
 
 def check_discrete(values: Any, shape: tuple[int, ...], who: str) -> np.ndarray:
     """Integer actions in ``[0, 5)`` of exactly ``shape``, as ``int64``."""
-    arr = np.asarray(values)
+    try:
+        arr = np.asarray(values)
+    except (TypeError, ValueError):
+        raise ValueError(f"{who}: discrete actions must be integers, got {values!r}") from None
     if arr.shape != shape:
         raise ValueError(f"{who}: discrete actions must have shape {shape}, got {arr.shape}")
     if arr.dtype.kind not in "iu":

@@ -81,6 +81,7 @@ class VmpeVecEnv(VecEnv):
         act_space = agent_action_space(self.continuous_actions)
         self._images = np.empty((self.num_arenas, height, width, 3), np.uint8)
         self._actions: np.ndarray | None = None
+        self._needs_reset = True
         self._viewer: Viewer | None = None
         super().__init__(self.num_arenas * self.num_agents, obs_space, act_space)
         self.metadata = {**module.parallel_env.metadata, **self.metadata}
@@ -100,6 +101,7 @@ class VmpeVecEnv(VecEnv):
         self.core.reset(range(self.num_arenas), self._seeds[:: self.num_agents])
         self._reset_seeds()
         self._reset_options()
+        self._needs_reset = False
         return self._observe()
 
     def seed(self, seed: int | None = None) -> Sequence[int | None]:
@@ -110,11 +112,13 @@ class VmpeVecEnv(VecEnv):
 
     def step_async(self, actions: np.ndarray) -> None:
         who = "vmpe.vector_env.step"
+        if self._needs_reset:
+            raise RuntimeError(f"{who}: reset() was never called; call reset() before step()")
         b, n = self.num_arenas, self.num_agents
         if self.continuous_actions:
             arr = check_continuous(actions, (b * n, NUM_ACTIONS), who).reshape(b, n, NUM_ACTIONS)
         else:
-            arr = check_discrete(np.asarray(actions).reshape(-1), (b * n,), who).reshape(b, n)
+            arr = check_discrete(actions, (b * n,), who).reshape(b, n)
         self._actions = arr
 
     def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict[str, Any]]]:
@@ -180,7 +184,8 @@ class VmpeVecEnv(VecEnv):
             self._viewer = None
 
     # ------------------------------------------------------- SB3's per-env attribute access
-    # The slots are views of one batched object, so attributes are the vector env's own.
+    # The slots are views of one batched object, so attributes are the vector env's own:
+    # get_attr reads them for any slots, set_attr and env_method act on all slots at once only.
     def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
         return [getattr(self, attr_name) for _ in self._get_indices(indices)]
 
@@ -195,8 +200,13 @@ class VmpeVecEnv(VecEnv):
     def env_method(
         self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any
     ) -> list[Any]:
+        if list(self._get_indices(indices)) != list(range(self.num_envs)):
+            raise ValueError(
+                "vmpe.vector_env.env_method: slots share one batched env, so methods can only be "
+                "called for all slots at once (indices=None)"
+            )
         result = getattr(self, method_name)(*method_args, **method_kwargs)
-        return [result for _ in self._get_indices(indices)]
+        return [result for _ in range(self.num_envs)]
 
     def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
         return [False for _ in self._get_indices(indices)]
@@ -204,9 +214,16 @@ class VmpeVecEnv(VecEnv):
     def _get_indices(self, indices: Any) -> Iterable[int]:
         if indices is None:
             return range(self.num_envs)
-        if isinstance(indices, (int, np.integer)):
-            return [int(indices)]
-        return indices
+        chosen = [indices] if isinstance(indices, (int, np.integer)) else list(indices)
+        for i in chosen:
+            if isinstance(i, bool) or not isinstance(i, (int, np.integer)):
+                raise TypeError(f"vmpe.vector_env: slot indices must be ints, got {i!r}")
+            if not -self.num_envs <= i < self.num_envs:
+                raise IndexError(
+                    f"vmpe.vector_env: slot index {i} out of range; slots are "
+                    f"0..{self.num_envs - 1} (or from the end, -{self.num_envs}..-1)"
+                )
+        return [int(i) % self.num_envs for i in chosen]
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 import gymnasium
-from pettingzoo import ParallelEnv
+from pettingzoo import AECEnv, ParallelEnv
 
 
 class ObservationWrapperBase(ParallelEnv):
@@ -26,6 +26,12 @@ class ObservationWrapperBase(ParallelEnv):
         if missing:
             raise TypeError(
                 f"{who}: env must be a PettingZoo ParallelEnv; {type(env).__name__} lacks {missing}"
+            )
+        if isinstance(env, AECEnv) or hasattr(env, "agent_selection"):
+            raise TypeError(
+                f"{who}: env must be a PettingZoo ParallelEnv, got the AEC env "
+                f"{type(env).__name__}; use the task's parallel_env(...), or "
+                f"pettingzoo.utils.aec_to_parallel(env)"
             )
         self.env = env
         self.possible_agents = list(env.possible_agents)
@@ -65,11 +71,19 @@ class ObservationWrapperBase(ParallelEnv):
 
     def observation_space(self, agent: str) -> gymnasium.spaces.Space:
         """This wrapper's observation space of ``agent`` (built once, the same object)."""
-        return self._observation_spaces[agent]
+        return self._observation_spaces[self._known(agent)]
 
     def action_space(self, agent: str) -> gymnasium.spaces.Space:
         """The wrapped env's action space of ``agent`` (the same object every call)."""
-        return self._action_spaces[agent]
+        return self._action_spaces[self._known(agent)]
+
+    def _known(self, agent: str) -> str:
+        """``agent``, or a ``ValueError`` naming the agents if it is not one of them."""
+        if agent not in self._action_spaces:
+            raise ValueError(
+                f"{type(self).__name__}: unknown agent {agent!r}; agents are {self.possible_agents}"
+            )
+        return agent
 
     def render(self) -> Any:
         """Render the wrapped env."""

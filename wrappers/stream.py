@@ -15,6 +15,9 @@ from wrappers.ego import EgoResolver
 from wrappers.graph import TrackletGraphs
 from wrappers.tracker import Tracker, TrackState
 
+# The spawn key of the dropping's stream of a seed ("drop" in ASCII).
+DROP_STREAM = 0x64726F70
+
 
 def check_drop_rate(who: str, drop_rate: object, name: str = "drop_rate") -> float:
     """``drop_rate`` as a float, or a ``TypeError``/``ValueError`` unless it is a number in
@@ -86,8 +89,12 @@ class TrackletStream:
         self.trail = []
 
     def seed(self, seed: int | None) -> None:
-        """Re-create the dropping generator from ``seed``."""
-        self.rng = np.random.default_rng(seed)
+        """Re-create the dropping generator from ``seed``, as a stream of its own.
+
+        Not ``default_rng(seed)``: vmpe and Gymnasium's seeding build the env's generator from
+        the same number that way, so the dropping would replay the env's spawn draws and which
+        detections drop would follow where the entities spawned."""
+        self.rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(DROP_STREAM,)))
 
     def observe(self, image: np.ndarray, first: bool) -> tuple[np.ndarray, np.ndarray]:
         """Process one frame (``first``: an episode's first); return every agent's ``nodes``

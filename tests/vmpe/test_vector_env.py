@@ -177,6 +177,8 @@ def test_bad_actions_leave_the_vector_env_usable() -> None:
         (np.zeros(5, dtype=np.int64), "shape"),
         (np.full(6, 5), "in 0..4"),
         (np.array([0, 1, 2, 3, 4, np.nan]), "integers"),
+        (np.zeros((2, 3), dtype=np.int64), r"shape \(6,\)"),  # (arenas, agents): not slots
+        ([[0, 1], [2]], "integers"),
     ]:
         with pytest.raises(ValueError, match=match):
             venv.step(bad)
@@ -186,10 +188,24 @@ def test_bad_actions_leave_the_vector_env_usable() -> None:
     assert np.array_equal(a, b) and np.array_equal(ra, rb)
 
 
+def test_step_before_reset_is_refused() -> None:
+    venv = vmpe.vector_env("prey_predator_v1", 2)
+    with pytest.raises(RuntimeError, match="reset"):
+        venv.step(np.zeros(venv.num_envs, dtype=np.int64))
+    venv.reset()
+    venv.step(np.zeros(venv.num_envs, dtype=np.int64))
+
+
 def test_partial_set_attr_is_refused() -> None:
     venv = vmpe.vector_env("cooperative_navigation_v1", 1)
     with pytest.raises(ValueError, match="all slots at once"):
         venv.set_attr("max_cycles", 5, indices=[0])
+    with pytest.raises(ValueError, match="all slots at once"):
+        venv.env_method("reset", indices=[0])
+    with pytest.raises(IndexError, match=r"slots are 0\.\.2"):
+        venv.get_attr("max_cycles", indices=[3])
+    assert venv.get_attr("max_cycles", indices=[-1]) == [25]
+    assert len(venv.env_method("reset")) == venv.num_envs
     venv.set_attr("max_cycles", 5)
     assert venv.get_attr("max_cycles", indices=[1]) == [5]
     venv.reset()

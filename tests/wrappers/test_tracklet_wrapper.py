@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from gymnasium import spaces
 from pettingzoo.test import parallel_api_test
+from pettingzoo.utils import parallel_to_aec
 from vmpe_tasks import TASKS, make_task
 from wrappers_testing import PALETTE, DiscEnv, VectorEnv
 
@@ -118,6 +119,21 @@ def test_drop_rate_drops_detections_seeded_by_reset() -> None:
     assert sum(half) > 5 * max(sum(none), 1)
     assert unseen_counts(0, 0.5) == half
     assert unseen_counts(1, 0.5) != half
+
+
+def test_drops_do_not_follow_the_spawn() -> None:
+    # Made from the seed itself, the dropping's generator would replay the env's spawn draws:
+    # agent_0 would drop at step 1 exactly when it spawned left of x = 0 (rate 0.5).
+    env = SemanticTrackletWrapper(make_task("cooperative_navigation_v1", N=3), drop_rate=0.5)
+    agree = 0
+    for seed in range(100):
+        env.reset(seed=seed)
+        spawned_left = env.unwrapped.core.pos[0, 0, 0] < 0.0
+        env.step(dict.fromkeys(env.agents, 0))
+        seen = env.last_detections
+        dropped = "agent_0" not in [seen.role_names[r] for r in seen.roles]
+        agree += dropped == spawned_left
+    assert 30 <= agree <= 70
 
 
 @pytest.mark.parametrize("source", ["observation", "render", "state"])
@@ -255,6 +271,12 @@ def test_bad_envs_and_detectors_are_named() -> None:
         SemanticTrackletWrapper(VectorEnv(), ColorDetector(PALETTE))
     with pytest.raises(TypeError, match="SemanticTrackletWrapper: env must be a PettingZoo"):
         SemanticTrackletWrapper(object(), ColorDetector(PALETTE))  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match=r"got the AEC env .*aec_to_parallel"):
+        SemanticTrackletWrapper(parallel_to_aec(DiscEnv()), ColorDetector(PALETTE))
+    env = SemanticTrackletWrapper(DiscEnv(), ColorDetector(PALETTE))
+    for space in (env.observation_space, env.action_space):
+        with pytest.raises(ValueError, match=r"unknown agent 'agent_9'; agents are \['agent_0'"):
+            space("agent_9")
     with pytest.raises(TypeError, match="detector must be a callable"):
         SemanticTrackletWrapper(DiscEnv(), "red")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match=r"has no \.roles; pass roles="):
