@@ -313,6 +313,9 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
             cost = "no measured rate, no finished run" if np.isnan(h) else f"~{h * 60:.0f} min"
             cost += f" (resumes from its checkpoint at {steps:,})" if steps else ""
         print(f"  {name}: {args.total_timesteps():,} agent-steps, {cost}", file=log)
+    if todo == 0:
+        print(f"nothing left to train: all {_runs(len(runs))} are finished", file=log)
+        return 0.0
     left = np.array([h for h, record in zip(hours, done, strict=True) if record is None])
     serial = float(np.nansum(left))
     missing = int(np.isnan(left).sum())

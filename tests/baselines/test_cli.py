@@ -210,3 +210,15 @@ def test_plan_estimates_every_run_of_the_paper_tier(tmp_path: Path) -> None:
     half = f"{second.total_timesteps() // 2:,}"
     assert line.endswith(f"min (resumes from its checkpoint at {half})"), line
     assert abs(int(line.rsplit("~", 1)[1].split()[0]) - before / 2) <= 1, (line, before)
+
+
+def test_plan_of_the_committed_paper_tier_has_nothing_left() -> None:
+    import io
+
+    from baselines.reproduce import print_plan
+    from baselines.tiers import TIERS
+
+    log = io.StringIO()
+    out = Path(__file__).parents[2] / "docs" / "results" / "paper"
+    assert print_plan(TIERS["paper"], out, jobs=1, log=log) == 0.0
+    assert log.getvalue().splitlines()[-1] == "nothing left to train: all 153 runs are finished"
