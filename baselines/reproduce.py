@@ -321,7 +321,7 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
     missing = int(np.isnan(left).sum())
     # Parallel runs share the cores: at best they gain min(jobs, cores, runs left) over one at
     # a time (one run left cannot be split between jobs).
-    shared = serial / max(1, min(jobs, available_cores(), todo))
+    shared = serial / min(jobs, available_cores(), todo)
     print(
         f"estimated wall time of the {_runs(todo)} to train: {serial:.1f} h one run at a time; "
         f"with --jobs {jobs}, about {shared:.1f} h if the runs share the cores perfectly "

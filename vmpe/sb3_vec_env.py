@@ -190,26 +190,25 @@ class VmpeVecEnv(VecEnv):
         return [getattr(self, attr_name) for _ in self._get_indices(indices)]
 
     def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
-        if list(self._get_indices(indices)) != list(range(self.num_envs)):
-            raise ValueError(
-                "vmpe.vector_env.set_attr: slots share one batched env, so attributes can only "
-                "be set for all slots at once (indices=None)"
-            )
+        self._check_all_slots("set_attr", indices)
         setattr(self, attr_name, value)
 
     def env_method(
         self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any
     ) -> list[Any]:
-        if list(self._get_indices(indices)) != list(range(self.num_envs)):
-            raise ValueError(
-                "vmpe.vector_env.env_method: slots share one batched env, so methods can only be "
-                "called for all slots at once (indices=None)"
-            )
+        self._check_all_slots("env_method", indices)
         result = getattr(self, method_name)(*method_args, **method_kwargs)
         return [result for _ in range(self.num_envs)]
 
     def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
         return [False for _ in self._get_indices(indices)]
+
+    def _check_all_slots(self, method: str, indices: Any) -> None:
+        if list(self._get_indices(indices)) != list(range(self.num_envs)):
+            raise ValueError(
+                f"vmpe.vector_env.{method}: slots share one batched env, so {method} acts on all "
+                "slots at once only (indices=None)"
+            )
 
     def _get_indices(self, indices: Any) -> Iterable[int]:
         if indices is None:
