@@ -131,6 +131,10 @@ ENGINES = ("sb3", "rllib")
 DEVICES = ("auto", "cpu", "cuda")
 """Where torch trains and evaluates: ``auto`` is a GPU where torch sees one, else the CPU."""
 
+CRITICS = ("own", "state")
+"""What the value function reads (``PPOConfig.critic``): the agent's own observation, or the
+ground-truth state vectors (a centralised critic)."""
+
 
 @dataclass(frozen=True)
 class PPOConfig:
@@ -148,6 +152,13 @@ class PPOConfig:
     comparison), never on the four representations, so none of them is favoured; how they were
     chosen: docs/results/cpu_tier/README.md. The same rule chose push N = 6's learning rate:
     docs/results/push_1m/README.md.
+
+    ``critic`` is what the value function reads: ``"own"`` (the default, and every committed
+    tier's) shares the agent's own observation and extractor with the policy; ``"state"`` is
+    a centralised critic (centralised training, decentralised execution, as MAPPO's and as the
+    paper's MADDPG critic, which sees every agent): the value reads the agent's ground-truth
+    state vector through its own MLP, while the policy still acts on the representation alone
+    (``baselines.policies.StateCriticPolicy``). SB3 on vmpe tasks only.
 
     Rollout shape: 32 arenas x 25 steps (one episode of each arena per rollout), for every
     representation alike. Before issue 14 it was 8 arenas x 100 steps: the same 2,400
@@ -173,6 +184,7 @@ class PPOConfig:
     vf_layers: tuple[int, ...] = (64, 64)
     k: int = 6
     history: int = 4
+    critic: str = "own"
 
 
 @dataclass
@@ -310,6 +322,7 @@ class TrainArgs:
         }
         if not is_football(self.task):
             kwargs["max_cycles"] = self.max_cycles
+            kwargs["critic_state"] = self.ppo.critic == "state"
         return kwargs
 
     def identity(self) -> dict[str, Any]:
@@ -405,6 +418,14 @@ def check_args(args: TrainArgs) -> None:
         )
     if args.ppo.n_steps < 1 or args.ppo.num_arenas < 1:
         raise ValueError("PPOConfig.n_steps and PPOConfig.num_arenas must be >= 1")
+    if args.ppo.critic not in CRITICS:
+        raise ValueError(f"--ppo critic must be one of {CRITICS}, got {args.ppo.critic!r}")
+    if args.ppo.critic == "state" and (is_football(args.task) or args.engine != "sb3"):
+        raise ValueError(
+            f"--ppo critic=state (a value function on the ground-truth state vectors) is for "
+            f"vmpe tasks ({', '.join(VMPE_TASKS)}) with --engine sb3, got --task {args.task} "
+            f"--engine {args.engine}"
+        )
 
 
 RAY_ADDRESS = re.compile(r"^(auto|(ray://)?[A-Za-z0-9.\-\[\]:]+:\d{1,5})$")

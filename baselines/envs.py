@@ -34,7 +34,13 @@ from baselines.config import (
     is_football,
 )
 from baselines.evaluation import EpisodeArenas
-from baselines.representations import PixelsVecEnv, SegmentationVecEnv, StateVecEnv, TrackletVecEnv
+from baselines.representations import (
+    CriticStateVecEnv,
+    PixelsVecEnv,
+    SegmentationVecEnv,
+    StateVecEnv,
+    TrackletVecEnv,
+)
 from baselines.workers import ShardedVecEnv, check_workers
 from wrappers import ColorDetector, Tracker
 from wrappers.base import ObservationWrapperBase
@@ -148,6 +154,7 @@ def make_vmpe_vec_env(
     unseen: str = "keep",
     image_size: int = 84,
     max_cycles: int | None = None,
+    critic_state: bool = False,
 ) -> VecEnv:
     """``num_arenas`` arenas of a vmpe task as a VecEnv of ``num_arenas * N`` slots.
 
@@ -161,6 +168,8 @@ def make_vmpe_vec_env(
         k, history, drop_rate, unseen: tracklet options (``tracklets`` only).
         image_size: side of the rendered square image.
         max_cycles: steps per episode (``None``: the task's own).
+        critic_state: add each slot's ground-truth state vector for a centralised critic
+            (:class:`baselines.representations.CriticStateVecEnv`).
     """
     if representation not in REPRS:
         raise ValueError(f"unknown representation {representation!r}; allowed: {REPRS}")
@@ -182,6 +191,8 @@ def make_vmpe_vec_env(
         venv = SegmentationVecEnv(base)
     else:
         venv = TrackletVecEnv(base, k=k, history=history, drop_rate=drop_rate, unseen=unseen)
+    if critic_state:
+        venv = CriticStateVecEnv(venv, base)
     if seed is not None:
         venv.seed(seed)
     return venv

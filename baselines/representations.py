@@ -13,6 +13,8 @@ Each is an SB3 ``VecEnvWrapper`` over :func:`vmpe.vector_env` (slots env-major: 
 - :class:`StateVecEnv` (``state``, a reference, not visual): the ground-truth MPE vectors of a
   ``vmpe.vector_env(obs_type="state")``, unchanged.
 
+:class:`CriticStateVecEnv` adds the state vectors to any of them, for a centralised critic.
+
 Agent identity for the CNN baselines: all agents see one image, so each slot gets a binary
 "self" channel (0 or 255): the pixels of the agent's own body. For pixels it is
 ``wrappers.identity.identity_plane`` of the agent's palette colour (exact: vmpe draws without
@@ -293,3 +295,67 @@ class StateVecEnv(VecEnvWrapper):
 
     def step_wait(self) -> tuple[Any, np.ndarray, np.ndarray, list[dict[str, Any]]]:
         return self.venv.step_wait()
+
+
+CRITIC_STATE = "critic_state"
+"""The observation key of :class:`CriticStateVecEnv`'s state vectors."""
+
+ACTOR_OBS = "obs"
+"""The observation key of a ``Box`` representation under :class:`CriticStateVecEnv`."""
+
+
+def actor_observation_space(space: spaces.Dict) -> spaces.Space:
+    """The representation's own part of a :class:`CriticStateVecEnv` observation space."""
+    keys = [key for key in space.spaces if key != CRITIC_STATE]
+    if keys == [ACTOR_OBS]:
+        return space[ACTOR_OBS]
+    return spaces.Dict({key: space[key] for key in keys})
+
+
+class CriticStateVecEnv(VecEnvWrapper):
+    """A representation's observations plus each slot's ground-truth state vector, for a
+    centralised critic (``PPOConfig.critic="state"``).
+
+    The observation becomes ``Dict(**representation, critic_state=Box((D,)))``: a ``Dict``
+    representation (tracklets) keeps its keys, a ``Box`` one (images, state vectors) is under
+    ``"obs"``. ``critic_state`` is the agent's MPE state vector
+    (``vmpe.vector_env(...).state_observations()``); at an episode's end the terminal
+    observation gets the slot's ``terminal_state``. Only the value function reads it
+    (``baselines.policies.StateCriticPolicy``): the policy acts on the representation alone.
+
+    Args:
+        venv: a representation of ``base`` (``PixelsVecEnv``, ``TrackletVecEnv``, ...) or
+            ``base`` itself.
+        base: the ``vmpe.vector_env`` under ``venv``.
+    """
+
+    def __init__(self, venv: VecEnv, base: VecEnv) -> None:
+        if not hasattr(base, "state_observations") or not hasattr(base, "num_arenas"):
+            raise TypeError(
+                f"CriticStateVecEnv: base must be a vmpe.vector_env, got {type(base).__name__}"
+            )
+        inner = venv.observation_space
+        keys = dict(inner.spaces) if isinstance(inner, spaces.Dict) else {ACTOR_OBS: inner}
+        if CRITIC_STATE in keys:
+            raise ValueError(f"CriticStateVecEnv: the observation already has {CRITIC_STATE!r}")
+        state = spaces.Box(-np.inf, np.inf, (base.core.state_dim,), np.float32)
+        super().__init__(venv, observation_space=spaces.Dict({**keys, CRITIC_STATE: state}))
+        self.base = base
+        self._boxed = not isinstance(inner, spaces.Dict)
+
+    def _merge(self, obs: Any, state: np.ndarray) -> dict[str, Any]:
+        actor = {ACTOR_OBS: obs} if self._boxed else dict(obs)
+        return {**actor, CRITIC_STATE: state}
+
+    def reset(self) -> Any:
+        obs = self.venv.reset()
+        return self._merge(obs, self.base.state_observations())
+
+    def step_wait(self) -> tuple[Any, np.ndarray, np.ndarray, list[dict[str, Any]]]:
+        obs, rewards, dones, infos = self.venv.step_wait()
+        for info in infos:
+            if "terminal_observation" in info:
+                info["terminal_observation"] = self._merge(
+                    info["terminal_observation"], info["terminal_state"]
+                )
+        return self._merge(obs, self.base.state_observations()), rewards, dones, infos

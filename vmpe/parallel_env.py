@@ -162,6 +162,7 @@ class VmpeParallelEnv(ParallelEnv):
         self.action_spaces = {a: act_space for a in self.possible_agents}
         self._image: np.ndarray | None = None
         self._viewer: Viewer | None = None
+        self._has_reset = False
 
     # --------------------------------------------------------------------- public attributes
     @property
@@ -205,6 +206,7 @@ class VmpeParallelEnv(ParallelEnv):
         self.core.reset([0], [seed])
         self.agents = list(self.possible_agents)
         self._image = None
+        self._has_reset = True
         observations, infos = self._observe()
         if self.render_mode == "human":
             self.render()
@@ -259,9 +261,10 @@ class VmpeParallelEnv(ParallelEnv):
         infos = {a: {"objects": own_copy(objects)} for a in self.agents}
         return observations, infos
 
-    def _current_image(self) -> np.ndarray:
+    def _current_image(self, who: str = "observe") -> np.ndarray:
         # Rendered at most once per step (agents, render() and state() get copies); a new
         # array each step, so frames a user keeps are never overwritten.
+        self._check_has_reset(who)
         if self._image is None:
             self._image = self.core.render()[0]
         return self._image
@@ -271,7 +274,7 @@ class VmpeParallelEnv(ParallelEnv):
         """``rgb_array``: a copy of the current frame; ``human``: show it in a window."""
         if self.render_mode is None:
             return None
-        frame = self._current_image().copy()
+        frame = self._current_image("render").copy()
         if self.render_mode == "rgb_array":
             return frame
         if self._viewer is None:
@@ -282,11 +285,19 @@ class VmpeParallelEnv(ParallelEnv):
     def render_labels(self) -> tuple[np.ndarray, tuple[str, ...]]:
         """Per-pixel class ids ``(H, W)`` uint8 of the current frame, and the class names
         (``names[0] == "background"``, then the palette's keys in order)."""
+        self._check_has_reset("render_labels")
         return self.core.render_labels()[0], self.core.class_names
 
     def state(self) -> np.ndarray:
         """The global state: the shared top-down image (a copy)."""
-        return self._current_image().copy()
+        return self._current_image("state").copy()
+
+    def _check_has_reset(self, method: str) -> None:
+        # As PettingZoo's OrderEnforcingWrapper does for AEC envs: there is no frame yet.
+        if not self._has_reset:
+            raise RuntimeError(
+                f"{self.metadata['name']}.{method}: reset() was never called; call reset() first"
+            )
 
     def close(self) -> None:
         if self._viewer is not None:

@@ -40,7 +40,9 @@ class VmpeVecEnv(VecEnv):
     channel-last, which SB3's ``CnnPolicy`` accepts as is (SB3 wraps the env in
     ``VecTransposeImage`` itself), or ``(slots, D)`` float32 with ``obs_type="state"``.
     Episodes end for all slots of an env together; the env then resets itself and the slot's
-    info carries ``terminal_observation`` and ``TimeLimit.truncated``.
+    info carries ``terminal_observation``, ``TimeLimit.truncated`` and ``terminal_state`` (the
+    slot's state vector at the episode's end, as :meth:`state_observations` gave it before the
+    reset; what a centralised critic bootstraps from).
 
     Seeding follows SB3: ``seed(s)`` makes the next ``reset()`` seed arena ``b`` with ``s + b``,
     so arena ``b`` replays exactly a single ``parallel_env`` reset with ``seed=s + b``.
@@ -132,18 +134,27 @@ class VmpeVecEnv(VecEnv):
         infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
         finished = np.flatnonzero(done).tolist()
         if finished:
+            states = self.state_observations()
             for b in finished:
                 for slot in range(b * self.num_agents, (b + 1) * self.num_agents):
                     infos[slot]["terminal_observation"] = observations[slot]
+                    infos[slot]["terminal_state"] = states[slot]
                     infos[slot]["TimeLimit.truncated"] = True
             self.core.reset(finished, [None] * len(finished))
             observations = self._observe()
         rewards = np.repeat(team_reward.astype(np.float32), self.num_agents)
         return observations, rewards, np.repeat(done, self.num_agents), infos
 
+    def state_observations(self) -> np.ndarray:
+        """Every slot's ground-truth MPE state vector ``(slots, D)`` float32, whatever
+        ``obs_type`` is: own velocity and position, the other entities' positions relative to
+        the agent and the other movable entities' velocities (the ``obs_type="state"``
+        observation)."""
+        return self.core.state_observations().reshape(self.num_envs, -1)
+
     def _observe(self) -> np.ndarray:
         if self.obs_type == "state":
-            return self.core.state_observations().reshape(self.num_envs, -1)
+            return self.state_observations()
         self.core.render(self._images)
         return np.repeat(self._images, self.num_agents, axis=0)
 

@@ -144,6 +144,21 @@ def test_stepping_a_finished_env(task: str) -> None:
 
 
 @pytest.mark.parametrize("task", TASKS)
+def test_no_frame_before_the_first_reset(task: str) -> None:
+    """As PettingZoo's OrderEnforcingWrapper says for AEC envs: no state or frame before reset;
+    after an episode's end the last frame stays."""
+    env = make(task, max_cycles=1, render_mode="rgb_array")
+    for method in (env.state, env.render, env.render_labels):
+        with pytest.raises(RuntimeError, match="reset"):
+            method()
+    env.reset(seed=0)
+    env.step(noop(env))
+    assert env.agents == []
+    assert np.array_equal(env.render(), env.state())
+    env.render_labels()
+
+
+@pytest.mark.parametrize("task", TASKS)
 def test_unknown_agent_in_space_lookups(task: str) -> None:
     env = make(task)
     with pytest.raises((KeyError, ValueError), match="agent_99"):

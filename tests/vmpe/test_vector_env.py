@@ -74,6 +74,25 @@ def test_state_observations_match_single_env() -> None:
             assert np.array_equal(obs[b * 3 + i], single[f"agent_{i}"])
 
 
+def test_an_image_env_gives_the_state_vectors_too() -> None:
+    """``state_observations()`` and the terminal ``terminal_state`` of an RGB vector env are the
+    observations and terminal observations of the same arenas with ``obs_type="state"``."""
+    images = vmpe.vector_env("prey_predator_v1", 2, max_cycles=5)
+    states = vmpe.vector_env("prey_predator_v1", 2, max_cycles=5, obs_type="state")
+    images.seed(7)
+    states.seed(7)
+    images.reset()
+    assert np.array_equal(images.state_observations(), states.reset())
+    actions = np.arange(images.num_envs) % 5
+    for _ in range(5):
+        _, _, _, infos = images.step(actions)
+        expected, _, dones, state_infos = states.step(actions)
+        assert np.array_equal(images.state_observations(), expected)
+    assert dones.all()
+    for info, state_info in zip(infos, state_infos, strict=True):
+        assert np.array_equal(info["terminal_state"], state_info["terminal_observation"])
+
+
 def test_slots_are_env_major_and_share_team_reward() -> None:
     venv = vmpe.vector_env("cooperative_navigation_v1", 3, N=2)
     assert isinstance(venv, VecEnv)
