@@ -4,9 +4,13 @@ Trains ``python -m baselines.train`` with the given arguments, but the ``state``
 keeps only the agent's own position and the other entities' relative positions (the
 tracklets' information, exactly, without their pixel quantisation): the velocities of the
 MPE vector, which tracklets carry only as position differences over frames, are cut out.
+With ``--nearest-first`` the other entities come as the tracklets' nodes do, nearest first,
+each with its role one-hot (teammate, then the task's other roles in entity order) before
+its relative position, instead of in a fixed order.
 
-    python docs/results/push_1m/probe_positions_only.py --task push --agents 6 --repr state \
-        --arch mlp --timesteps 10000000 --seed 0 --ppo learning_rate=0.0003 --out OUT
+    python docs/results/push_1m/probe_positions_only.py [--nearest-first] --task push \
+        --agents 6 --repr state --arch mlp --timesteps 10000000 --seed 0 \
+        --ppo learning_rate=0.0003 --out OUT
 
 A probe for docs/results/push_1m/README.md, not part of the package.
 """
@@ -23,28 +27,51 @@ import baselines.envs
 from baselines.representations import StateVecEnv
 from baselines.train import main
 
+NEAREST_FIRST = False
+
 
 class PositionsOnlyVecEnv(StateVecEnv):
-    """The state vectors less their velocities: own position, others' relative positions."""
+    """The state vectors less their velocities: own position, others' relative positions
+    (nearest first, with role one-hots, where ``NEAREST_FIRST``)."""
 
     def __init__(self, venv: Any) -> None:
         super().__init__(venv)
-        entities = venv.core.spec.num_entities
-        self.columns = slice(2, 4 + 2 * (entities - 1))
-        width = self.columns.stop - self.columns.start
+        spec, n = venv.core.spec, venv.num_agents
+        others = spec.num_entities - 1
+        self.columns = slice(2, 4 + 2 * others)
+        # Roles of agent i's other entities, in the state vector's order: teammates, then the
+        # non-agent entities (push: ball, target), each its own role.
+        roles = [0] * (n - 1) + list(range(1, others - n + 2))
+        self.roles = np.eye(max(roles) + 1, dtype=np.float32)[roles]
+        width = 2 + others * (self.roles.shape[1] + 2) if NEAREST_FIRST else 2 + 2 * others
         self.observation_space = spaces.Box(-np.inf, np.inf, (width,), np.float32)
 
+    def _convert(self, obs: np.ndarray) -> np.ndarray:
+        obs = obs[..., self.columns]
+        if not NEAREST_FIRST:
+            return obs
+        own, rel = obs[..., :2], obs[..., 2:].reshape(*obs.shape[:-1], -1, 2)
+        order = np.argsort(np.linalg.norm(rel, axis=-1), axis=-1, kind="stable")
+        rel = np.take_along_axis(rel, order[..., None], axis=-2)
+        roles = self.roles[order]
+        nodes = np.concatenate([roles, rel], axis=-1).reshape(*obs.shape[:-1], -1)
+        return np.concatenate([own, nodes], axis=-1).astype(np.float32)
+
     def reset(self) -> Any:
-        return self.venv.reset()[:, self.columns]
+        return self._convert(self.venv.reset())
 
     def step_wait(self) -> Any:
         obs, rewards, dones, infos = self.venv.step_wait()
         for info in infos:
             if "terminal_observation" in info:
-                info["terminal_observation"] = info["terminal_observation"][self.columns]
-        return obs[:, self.columns], rewards, dones, infos
+                info["terminal_observation"] = self._convert(info["terminal_observation"])
+        return self._convert(obs), rewards, dones, infos
 
 
 if __name__ == "__main__":
+    argv = sys.argv[1:]
+    if "--nearest-first" in argv:
+        argv.remove("--nearest-first")
+        NEAREST_FIRST = True
     baselines.envs.StateVecEnv = PositionsOnlyVecEnv
-    sys.exit(main(sys.argv[1:]))
+    sys.exit(main(argv))
