@@ -6,7 +6,9 @@ tracklets' information, exactly, without their pixel quantisation): the velociti
 MPE vector, which tracklets carry only as position differences over frames, are cut out.
 With ``--nearest-first`` the other entities come as the tracklets' nodes do, nearest first,
 each with its role one-hot (teammate, then the task's other roles in entity order) before
-its relative position, instead of in a fixed order.
+its relative position, instead of in a fixed order. ``--scale X`` multiplies the positions
+by X (0.4167 = 0.5 / 1.2 gives the tracklets' units: pixel coordinates in [-1, 1] over the
+camera's 2.4-wide view, offsets halved).
 
     python docs/results/push_1m/probe_positions_only.py [--nearest-first] --task push \
         --agents 6 --repr state --arch mlp --timesteps 10000000 --seed 0 \
@@ -28,6 +30,7 @@ from baselines.representations import StateVecEnv
 from baselines.train import main
 
 NEAREST_FIRST = False
+SCALE = 1.0
 
 
 class PositionsOnlyVecEnv(StateVecEnv):
@@ -47,7 +50,7 @@ class PositionsOnlyVecEnv(StateVecEnv):
         self.observation_space = spaces.Box(-np.inf, np.inf, (width,), np.float32)
 
     def _convert(self, obs: np.ndarray) -> np.ndarray:
-        obs = obs[..., self.columns]
+        obs = obs[..., self.columns] * np.float32(SCALE)
         if not NEAREST_FIRST:
             return obs
         own, rel = obs[..., :2], obs[..., 2:].reshape(*obs.shape[:-1], -1, 2)
@@ -73,5 +76,9 @@ if __name__ == "__main__":
     if "--nearest-first" in argv:
         argv.remove("--nearest-first")
         NEAREST_FIRST = True
+    if "--scale" in argv:
+        at = argv.index("--scale")
+        SCALE = float(argv[at + 1])
+        del argv[at : at + 2]
     baselines.envs.StateVecEnv = PositionsOnlyVecEnv
     sys.exit(main(argv))
