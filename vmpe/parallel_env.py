@@ -261,10 +261,9 @@ class VmpeParallelEnv(ParallelEnv):
         infos = {a: {"objects": own_copy(objects)} for a in self.agents}
         return observations, infos
 
-    def _current_image(self, who: str = "observe") -> np.ndarray:
+    def _current_image(self) -> np.ndarray:
         # Rendered at most once per step (agents, render() and state() get copies); a new
         # array each step, so frames a user keeps are never overwritten.
-        self._check_has_reset(who)
         if self._image is None:
             self._image = self.core.render()[0]
         return self._image
@@ -274,7 +273,8 @@ class VmpeParallelEnv(ParallelEnv):
         """``rgb_array``: a copy of the current frame; ``human``: show it in a window."""
         if self.render_mode is None:
             return None
-        frame = self._current_image("render").copy()
+        self._check_has_reset("render")
+        frame = self._current_image().copy()
         if self.render_mode == "rgb_array":
             return frame
         if self._viewer is None:
@@ -290,7 +290,8 @@ class VmpeParallelEnv(ParallelEnv):
 
     def state(self) -> np.ndarray:
         """The global state: the shared top-down image (a copy)."""
-        return self._current_image("state").copy()
+        self._check_has_reset("state")
+        return self._current_image().copy()
 
     def _check_has_reset(self, method: str) -> None:
         # As PettingZoo's OrderEnforcingWrapper does for AEC envs: there is no frame yet.
