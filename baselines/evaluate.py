@@ -34,7 +34,14 @@ from baselines.config import (
     paper_factor,
 )
 from baselines.envs import make_eval_env, make_football_env, make_task_vec_env
-from baselines.evaluation import evaluate_policy, model_act, random_act, summarize, team_returns
+from baselines.evaluation import (
+    action_stream,
+    evaluate_policy,
+    model_act,
+    random_act,
+    summarize,
+    team_returns,
+)
 from baselines.gif import record_gif, record_parallel_gif
 from baselines.train import EVAL_SEED
 
@@ -102,7 +109,7 @@ def evaluate(
         "deterministic_team_returns": stats["deterministic_team"].tolist(),
     }
     if random_baseline:
-        act = random_act(venv.num_envs, int(venv.action_space.n), seed)
+        act = random_act(venv.num_envs, int(venv.action_space.n), action_stream(seed))
         rand = team_returns(act, venv, args.agents, seed)
         out["random"] = summarize(rand, factor)
     if gif is not None and is_football(args.task):

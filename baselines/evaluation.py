@@ -160,14 +160,25 @@ def evaluate_policy(
     return stats
 
 
-def random_act(num_slots: int, n_actions: int, seed: int) -> ActFn:
-    """Uniformly random discrete actions from a seeded generator."""
+def random_act(num_slots: int, n_actions: int, seed: int | np.random.SeedSequence) -> ActFn:
+    """Uniformly random discrete actions from a seeded generator.
+
+    Give it a seed apart from the episodes': :func:`team_returns` seeds arena ``j`` with
+    ``seed + j``, and a generator with an arena's seed would draw the actions from the numbers
+    that placed that arena's entities (:func:`action_stream` makes one from the episodes' seed).
+    """
     rng = np.random.default_rng(seed)
 
     def act(obs: Any) -> np.ndarray:
         return rng.integers(0, n_actions, num_slots)
 
     return act
+
+
+def action_stream(seed: int) -> np.random.SeedSequence:
+    """A seed for :func:`random_act` that no arena of :func:`team_returns` with ``seed`` uses
+    (a child of ``seed``'s sequence; the arenas' generators take ``seed + j`` itself)."""
+    return np.random.SeedSequence(seed).spawn(1)[0]
 
 
 def summarize(team: np.ndarray, n_agents: int) -> dict[str, float]:

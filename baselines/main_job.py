@@ -25,7 +25,7 @@ from typing import Any
 from baselines.config import DEVICES, TrainArgs
 from baselines.envs import make_vmpe_vec_env
 from baselines.evaluate import evaluate
-from baselines.evaluation import random_act
+from baselines.evaluation import action_stream, random_act
 from baselines.gif import record_gif
 from baselines.results import write_json
 from baselines.train import EVAL_SEED, run
@@ -124,7 +124,12 @@ def main_job(a: MainJobArgs) -> dict[str, Any]:
         device=a.device,
     )
     one = make_vmpe_vec_env(num_arenas=1, **train_args.env_kwargs())
-    record_gif(random_act(one.num_envs, 5, EVAL_SEED), one, out / "random.gif", seed=EVAL_SEED)
+    record_gif(
+        random_act(one.num_envs, 5, action_stream(EVAL_SEED)),
+        one,
+        out / "random.gif",
+        seed=EVAL_SEED,
+    )
     one.close()
     curve_png(results, ev["random"]["mean"], out / "curve.png")
     summary = {

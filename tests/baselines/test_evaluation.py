@@ -18,6 +18,7 @@ from baselines.evaluation import (
     EpisodeArenas,
     evaluate_policy,
     final_metric,
+    action_stream,
     random_act,
     sampling_seed,
     team_returns,
@@ -100,6 +101,19 @@ def test_random_push_leaves_room_to_learn() -> None:
     venv = make_vmpe_vec_env("push", 8, representation="state", N=3)
     team = team_returns(random_act(venv.num_envs, 5, 0), venv, 3, seed=0)
     assert 3 * team.mean() < -250
+
+
+def test_random_actions_draw_apart_from_every_arena() -> None:
+    """The random policy's generator (``evaluate --random-baseline``, the main job) is not one
+    of the arenas' (arena j: ``seed + j``), so its actions are not the numbers that placed an
+    arena's entities; the same seed gives the same actions."""
+    actions = np.random.default_rng(action_stream(7)).bit_generator.random_raw(16)
+    for j in range(200):
+        arena = np.random.default_rng(7 + j).bit_generator.random_raw(16)
+        assert not np.isin(actions, arena).any(), j
+    again = random_act(6, 5, action_stream(7))
+    once = random_act(6, 5, action_stream(7))
+    assert [again(None).tolist() for _ in range(3)] == [once(None).tolist() for _ in range(3)]
 
 
 class _UnevenEpisodes:
