@@ -16,9 +16,9 @@ from baselines.config import EPISODE_STEPS
 from baselines.envs import make_vmpe_vec_env
 from baselines.evaluation import (
     EpisodeArenas,
+    action_stream,
     evaluate_policy,
     final_metric,
-    action_stream,
     random_act,
     sampling_seed,
     team_returns,
