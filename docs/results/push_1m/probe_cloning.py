@@ -11,7 +11,10 @@ Tracklets+MLP's on the nodes nearest first. Printed: held-out accuracy after eac
 updates. It says whether a network can represent the pushing policy and how many updates
 learning it costs, apart from reinforcement learning.
 
-    python docs/results/push_1m/probe_cloning.py [--agents 6] [--updates 8000] [--seed 0]
+    python docs/results/push_1m/probe_cloning.py [--agents 6] [--updates 8000] [--seed 0] \
+        [--without-teammates]
+
+``--without-teammates`` keeps three nodes per graph: the agent's own, the ball's and the target's.
 
 A probe for docs/results/push_1m/README.md, not part of the package.
 """
@@ -116,10 +119,13 @@ def main() -> None:
     p.add_argument("--agents", type=int, default=6)
     p.add_argument("--updates", type=int, default=8000)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--without-teammates", action="store_true")
     a = p.parse_args()
     torch.set_num_threads(1)
     x, y = collect(a.agents, 32, 24, a.seed)
     xt, yt = collect(a.agents, 32, 4, a.seed + 1)
+    if a.without_teammates:
+        x, xt = x[:, [0, a.agents, a.agents + 1]], xt[:, [0, a.agents, a.agents + 1]]
     space = spaces.Dict(
         {
             "nodes": spaces.Box(-np.inf, np.inf, x.shape[1:], np.float32),
@@ -128,7 +134,8 @@ def main() -> None:
     )
     marks = sorted({m for m in (250, 500, 1000, 2000, 4000, 8000, 16000) if m <= a.updates})
     counts = np.bincount(yt, minlength=5) / len(yt)
-    print(f"push N={a.agents}: {len(x)} training and {len(xt)} held-out agent-steps")
+    nodes = "self, ball and target nodes" if a.without_teammates else "every entity a node"
+    print(f"push N={a.agents}, {nodes}: {len(x)} training and {len(xt)} held-out agent-steps")
     print(f"held-out label shares {np.round(counts, 3).tolist()}; majority {counts.max():.3f}")
     print(f"| network | {' | '.join(f'{m} updates' for m in marks)} | s |")
     print(f"|---|{'---:|' * len(marks)}---:|")

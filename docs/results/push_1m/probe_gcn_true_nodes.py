@@ -7,6 +7,8 @@ entity (push N = 6: five teammates, the ball, the target; all of them, so K = 7)
 position and ``dx, dy`` its offset from the agent, exact (no pixels, no tracker, one frame).
 ``--arch mlp`` on it is Tracklets+MLP's network on these nodes in the state vector's fixed order
 (teammates, ball, target); ``--gcn`` gives Tracklets+GCN's network, which no order can reach.
+``--without-teammates`` keeps three nodes per graph: the agent's own, the ball's and the
+target's.
 
     python docs/results/push_1m/probe_gcn_true_nodes.py --gcn --task push --agents 6 \
         --repr state --arch mlp --timesteps 10000000 --seed 0 --ppo learning_rate=0.0003 \
@@ -29,6 +31,7 @@ from baselines.representations import StateVecEnv
 from baselines.train import main
 
 GCN = False
+TEAMMATES = True
 spec_of = baselines.policies.policy_spec
 
 
@@ -43,7 +46,9 @@ class TrueNodesVecEnv(StateVecEnv):
         # (teammates, then each non-agent entity its own role).
         roles = [0] + [1] * (n - 1) + list(range(2, self.others - n + 3))
         self.roles = np.eye(max(roles) + 1, dtype=np.float32)[roles]
-        rows, width = self.others + 1, self.roles.shape[1] + 4
+        # The nodes kept: all, or the agent's own, the ball's and the target's.
+        self.rows = list(range(self.others + 1)) if TEAMMATES else [0, n, n + 1]
+        rows, width = len(self.rows), self.roles.shape[1] + 4
         self.observation_space = spaces.Dict(
             {
                 "nodes": spaces.Box(-np.inf, np.inf, (rows, width), np.float32),
@@ -57,6 +62,7 @@ class TrueNodesVecEnv(StateVecEnv):
         offsets = np.concatenate([np.zeros_like(own), rel], axis=-2)
         roles = np.broadcast_to(self.roles, (*obs.shape[:-1], *self.roles.shape))
         nodes = np.concatenate([roles, own + offsets, offsets], axis=-1).astype(np.float32)
+        nodes = nodes[..., self.rows, :]
         return {"nodes": nodes, "mask": np.ones(nodes.shape[:-1], np.float32)}
 
     def reset(self) -> Any:
@@ -80,6 +86,9 @@ if __name__ == "__main__":
     if "--gcn" in argv:
         argv.remove("--gcn")
         GCN = True
+    if "--without-teammates" in argv:
+        argv.remove("--without-teammates")
+        TEAMMATES = False
     baselines.envs.StateVecEnv = TrueNodesVecEnv
     baselines.policies.policy_spec = true_nodes_spec
     sys.exit(main(argv))
