@@ -24,10 +24,10 @@ from typing import Any
 
 import numpy as np
 from gymnasium import spaces
+from probe_positions_only import MappedStateVecEnv  # this folder: run as a script
 
 import baselines.envs
 import baselines.policies
-from baselines.representations import StateVecEnv
 from baselines.train import main
 
 GCN = False
@@ -35,7 +35,7 @@ TEAMMATES = True
 spec_of = baselines.policies.policy_spec
 
 
-class TrueNodesVecEnv(StateVecEnv):
+class TrueNodesVecEnv(MappedStateVecEnv):
     """The state vectors as ``Dict(nodes=(E, 8), mask=(E,))``, every entity a node."""
 
     def __init__(self, venv: Any) -> None:
@@ -64,16 +64,6 @@ class TrueNodesVecEnv(StateVecEnv):
         nodes = np.concatenate([roles, own + offsets, offsets], axis=-1).astype(np.float32)
         nodes = nodes[..., self.rows, :]
         return {"nodes": nodes, "mask": np.ones(nodes.shape[:-1], np.float32)}
-
-    def reset(self) -> Any:
-        return self._convert(self.venv.reset())
-
-    def step_wait(self) -> Any:
-        obs, rewards, dones, infos = self.venv.step_wait()
-        for info in infos:
-            if "terminal_observation" in info:
-                info["terminal_observation"] = self._convert(info["terminal_observation"])
-        return self._convert(obs), rewards, dones, infos
 
 
 def true_nodes_spec(arch: str, ppo: Any, observation_space: Any = None) -> Any:

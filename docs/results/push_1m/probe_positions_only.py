@@ -33,7 +33,25 @@ NEAREST_FIRST = False
 SCALE = 1.0
 
 
-class PositionsOnlyVecEnv(StateVecEnv):
+class MappedStateVecEnv(StateVecEnv):
+    """The state vectors through ``_convert``, terminal observations included (the probes'
+    shared plumbing)."""
+
+    def _convert(self, obs: np.ndarray) -> Any:
+        raise NotImplementedError
+
+    def reset(self) -> Any:
+        return self._convert(self.venv.reset())
+
+    def step_wait(self) -> Any:
+        obs, rewards, dones, infos = self.venv.step_wait()
+        for info in infos:
+            if "terminal_observation" in info:
+                info["terminal_observation"] = self._convert(info["terminal_observation"])
+        return self._convert(obs), rewards, dones, infos
+
+
+class PositionsOnlyVecEnv(MappedStateVecEnv):
     """The state vectors less their velocities: own position, others' relative positions
     (nearest first, with role one-hots, where ``NEAREST_FIRST``)."""
 
@@ -59,16 +77,6 @@ class PositionsOnlyVecEnv(StateVecEnv):
         roles = self.roles[order]
         nodes = np.concatenate([roles, rel], axis=-1).reshape(*obs.shape[:-1], -1)
         return np.concatenate([own, nodes], axis=-1).astype(np.float32)
-
-    def reset(self) -> Any:
-        return self._convert(self.venv.reset())
-
-    def step_wait(self) -> Any:
-        obs, rewards, dones, infos = self.venv.step_wait()
-        for info in infos:
-            if "terminal_observation" in info:
-                info["terminal_observation"] = self._convert(info["terminal_observation"])
-        return self._convert(obs), rewards, dones, infos
 
 
 if __name__ == "__main__":
