@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 from gymnasium import spaces
-from probe_positions_only import MappedStateVecEnv  # this folder: run as a script
+from probe_positions_only import MappedStateVecEnv, pop_flag  # this folder: run as a script
 
 import baselines.envs
 import baselines.policies
@@ -73,12 +73,8 @@ def true_nodes_spec(arch: str, ppo: Any, observation_space: Any = None) -> Any:
 
 if __name__ == "__main__":
     argv = sys.argv[1:]
-    if "--gcn" in argv:
-        argv.remove("--gcn")
-        GCN = True
-    if "--without-teammates" in argv:
-        argv.remove("--without-teammates")
-        TEAMMATES = False
+    GCN = pop_flag(argv, "--gcn")
+    TEAMMATES = not pop_flag(argv, "--without-teammates")
     baselines.envs.StateVecEnv = TrueNodesVecEnv
     baselines.policies.policy_spec = true_nodes_spec
     sys.exit(main(argv))

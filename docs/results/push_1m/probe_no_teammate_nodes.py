@@ -34,11 +34,8 @@ def no_teammates_build(
     team = np.array([r in self.team_roles for r in self.roles])
     teammate = (index >= 0) & team[state.role[np.maximum(index, 0)]]
     teammate[:, 0] = False
-    return (
-        np.where(teammate[..., None], 0.0, nodes).astype(np.float32),
-        np.where(teammate, 0.0, mask).astype(np.float32),
-        np.where(teammate, -1, index),
-    )
+    padded = np.where(teammate[..., None], 0.0, nodes), np.where(teammate, 0.0, mask)
+    return *padded, np.where(teammate, -1, index)
 
 
 if __name__ == "__main__":

@@ -33,6 +33,14 @@ NEAREST_FIRST = False
 SCALE = 1.0
 
 
+def pop_flag(argv: list[str], flag: str) -> bool:
+    """Whether ``flag`` is in ``argv``, removing it (the probes' own options)."""
+    if flag not in argv:
+        return False
+    argv.remove(flag)
+    return True
+
+
 class MappedStateVecEnv(StateVecEnv):
     """The state vectors through ``_convert``, terminal observations included (the probes'
     shared plumbing)."""
@@ -81,9 +89,7 @@ class PositionsOnlyVecEnv(MappedStateVecEnv):
 
 if __name__ == "__main__":
     argv = sys.argv[1:]
-    if "--nearest-first" in argv:
-        argv.remove("--nearest-first")
-        NEAREST_FIRST = True
+    NEAREST_FIRST = pop_flag(argv, "--nearest-first")
     if "--scale" in argv:
         at = argv.index("--scale")
         SCALE = float(argv[at + 1])
