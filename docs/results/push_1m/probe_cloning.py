@@ -3,9 +3,10 @@
 On push (N = 6 by default), a behaviour policy that mixes the scripted pusher of
 ``scripts/push_scripted_policy.py`` and uniformly random actions plays episodes; each agent's
 state becomes the graph nodes of ``probe_gcn_true_nodes.py`` (every entity a node, exact
-positions, one frame), labelled with the scripted pusher's action for that agent. Three
+positions, one frame), labelled with the scripted pusher's action for that agent. Four
 networks with the baselines' sizes (extractor 128, 128; head 64, 64; Adam, learning rate 3e-4,
-minibatches of 600) learn to predict the label: Tracklets+GCN's network on the nodes,
+minibatches of 600) learn to predict the label: Tracklets+GCN's network on the nodes, the same
+GCN with one ``W_other`` per node role (``probe_typed_gcn.py``),
 Tracklets+MLP's on the nodes in the state vector's fixed order (teammates, ball, target), and
 Tracklets+MLP's on the nodes nearest first. Printed: held-out accuracy after each number of
 updates. It says whether a network can represent the pushing policy and how many updates
@@ -35,6 +36,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "scripts"))
 
 from probe_gcn_true_nodes import TrueNodesVecEnv
+from probe_typed_gcn import TypedGCN
 from push_scripted_policy import pusher_actions
 
 from baselines.envs import make_vmpe_vec_env
@@ -141,6 +143,7 @@ def main() -> None:
     print(f"|---|{'---:|' * len(marks)}---:|")
     for name, make, order in (
         ("Tracklets+GCN's network", lambda: TrackletGCN(space, (128, 128)), lambda n: n),
+        ("the GCN with one W_other per role", lambda: TypedGCN(space, (128, 128), 4), lambda n: n),
         ("Tracklets+MLP's, fixed order", lambda: TrackletMLP(space, (128, 128)), lambda n: n),
         ("Tracklets+MLP's, nearest first", lambda: TrackletMLP(space, (128, 128)), nearest_first),
     ):
