@@ -134,6 +134,7 @@ def main() -> None:
             "mask": spaces.Box(0.0, 1.0, x.shape[1:2], np.float32),
         }
     )
+    roles = x.shape[2] - 4  # each node is [role one-hot, x, y, dx, dy]
     marks = sorted({m for m in (250, 500, 1000, 2000, 4000, 8000, 16000) if m <= a.updates})
     counts = np.bincount(yt, minlength=5) / len(yt)
     nodes = "self, ball and target nodes" if a.without_teammates else "every entity a node"
@@ -143,7 +144,11 @@ def main() -> None:
     print(f"|---|{'---:|' * len(marks)}---:|")
     for name, make, order in (
         ("Tracklets+GCN's network", lambda: TrackletGCN(space, (128, 128)), lambda n: n),
-        ("the GCN with one W_other per role", lambda: TypedGCN(space, (128, 128), 4), lambda n: n),
+        (
+            "the GCN with one W_other per role",
+            lambda: TypedGCN(space, (128, 128), roles),
+            lambda n: n,
+        ),
         ("Tracklets+MLP's, fixed order", lambda: TrackletMLP(space, (128, 128)), lambda n: n),
         ("Tracklets+MLP's, nearest first", lambda: TrackletMLP(space, (128, 128)), nearest_first),
     ):

@@ -29,12 +29,13 @@ from gymnasium import spaces
 from torch import nn
 
 import baselines.policies
+from baselines.config import PPOConfig
 from baselines.extractors import _CoreExtractor
 from baselines.networks import tracklet_shape
 from baselines.train import main
 from wrappers.graph import GEOMETRY
 
-HISTORY = 4
+HISTORY = PPOConfig.history
 
 
 class TypedGCNLayer(nn.Module):
@@ -94,11 +95,11 @@ class TypedGCNExtractor(_CoreExtractor):
 
 
 def history_of(argv: list[str]) -> int:
-    """The ``--ppo history=H`` among ``argv``, else ``PPOConfig``'s default 4."""
+    """The ``--ppo history=H`` among ``argv``, else ``PPOConfig``'s default."""
     for flag, value in itertools.pairwise(argv):
         if flag == "--ppo" and value.startswith("history="):
             return int(value.split("=", 1)[1])
-    return 4
+    return PPOConfig.history
 
 
 if __name__ == "__main__":
