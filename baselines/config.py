@@ -109,7 +109,13 @@ REFERENCES: dict[tuple[str, str], str] = {("state", "mlp"): "State+MLP"}
 ``obs_type="state"``, MPE's observations) into an MLP. Not visual; what PPO reaches at the same
 budget when perception is perfect."""
 
-PAIRS: dict[tuple[str, str], str] = {**BASELINES, **REFERENCES}
+EXTENSIONS: dict[tuple[str, str], str] = {("tracklets", "typed_gcn"): "Tracklets+TypedGCN"}
+"""Representations beyond the paper's: the tracklet graph into a GCN with one ``W_other`` per
+node role (``baselines.networks.TypedGCNLayer``) instead of the paper's one. On push N = 6 the
+paper's layer sums five teammates' nodes through the same matrix as the ball's and the
+target's; with a matrix per role the tracklets learn that task (docs/results/push_1m)."""
+
+PAIRS: dict[tuple[str, str], str] = {**BASELINES, **EXTENSIONS, **REFERENCES}
 """Every (representation, architecture) pair that can be trained."""
 
 REPRS: tuple[str, ...] = tuple(dict.fromkeys(rep for rep, _ in PAIRS))
@@ -195,7 +201,7 @@ class TrainArgs:
         task: ``navigation``, ``prey_predator`` or ``push``.
         agents: team size N.
         repr: ``pixels``, ``segmentation`` or ``tracklets``.
-        arch: ``cnn`` (pixels, segmentation), ``mlp`` or ``gcn`` (tracklets).
+        arch: ``cnn`` (pixels, segmentation), ``mlp``, ``gcn`` or ``typed_gcn`` (tracklets).
         timesteps: training budget in agent-steps (SB3 timesteps: one per slot and step).
         seed: seeds torch, the action sampling, the arenas and the detection dropping.
         out: run directory (results, checkpoints, TensorBoard logs).
@@ -361,8 +367,8 @@ def check_args(args: TrainArgs) -> None:
         pairs = ", ".join(f"--repr {r} --arch {a}" for r, a in PAIRS)
         raise ValueError(
             f"--repr {args.repr} cannot be used with --arch {args.arch}: images go to the CNN, "
-            f"tracklet graphs to the MLP or GCN and state vectors to the MLP. Allowed pairs: "
-            f"{pairs}"
+            f"tracklet graphs to the MLP, GCN or typed GCN and state vectors to the MLP. Allowed "
+            f"pairs: {pairs}"
         )
     check_tracklet_options(args.repr, args.drop_rate, args.unseen)
     check_drop_rate("", args.drop_rate, "--drop-rate")

@@ -5,6 +5,8 @@ its ``core``, so SB3 and RLlib train the same network:
 
 - :class:`GCNExtractor`: the paper's graph network over an agent's K + 1 tracklet nodes
   (Tracklets+GCN), ``networks.TrackletGCN``.
+- :class:`TypedGCNExtractor`: that graph network with one ``W_other`` per node role
+  (Tracklets+TypedGCN, not the paper's), ``networks.TypedTrackletGCN``.
 - :class:`TrackletMLPExtractor`: the same observation flattened into an MLP (Tracklets+MLP),
   ``networks.TrackletMLP``.
 - :class:`SmallCNN`: one CNN for images, used unchanged for pixels (None+CNN) and for
@@ -32,6 +34,7 @@ from baselines.networks import (
     ImageCNN,
     TrackletGCN,
     TrackletMLP,
+    TypedTrackletGCN,
     VectorMLP,
 )
 
@@ -40,6 +43,7 @@ __all__ = [
     "GCNLayer",
     "SmallCNN",
     "TrackletMLPExtractor",
+    "TypedGCNExtractor",
     "VectorMLPExtractor",
 ]
 
@@ -83,6 +87,26 @@ class GCNExtractor(_CoreExtractor):
 
     def __init__(self, observation_space: spaces.Dict, hidden: Sequence[int] = (128, 128)) -> None:
         super().__init__(observation_space, TrackletGCN(observation_space, hidden, "GCNExtractor"))
+
+
+class TypedGCNExtractor(_CoreExtractor):
+    """The GCN with one ``W_other`` per node role (``baselines.networks.TypedTrackletGCN``) as
+    an SB3 extractor, shared by policy and value like :class:`GCNExtractor`.
+
+    Args:
+        observation_space: ``Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,)))``.
+        hidden: output size of each graph layer; the last one is ``features_dim``.
+        history: frames per node (where the roles are in a node's features).
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Dict,
+        hidden: Sequence[int] = (128, 128),
+        history: int = 4,
+    ) -> None:
+        core = TypedTrackletGCN(observation_space, hidden, history, "TypedGCNExtractor")
+        super().__init__(observation_space, core)
 
 
 class TrackletMLPExtractor(_CoreExtractor):

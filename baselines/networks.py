@@ -5,6 +5,7 @@ Torch and gymnasium only (no stable-baselines3, no Ray): the SB3 features extrac
 modules, so both engines train the same network on the same observations.
 
 - :class:`TrackletGCN`: the paper's graph network over an agent's K + 1 tracklet nodes.
+- :class:`TypedTrackletGCN`: that network with one ``W_other`` per node role (not the paper's).
 - :class:`TrackletMLP`: the same observation flattened into an MLP.
 - :class:`VectorMLP`: that MLP on a flat vector (the State+MLP reference).
 - :class:`ImageCNN`: one small CNN for channel-first images (pixels and segmentation maps).
@@ -16,12 +17,16 @@ Each has ``features_dim``, the size of its output. Tracklet observations are
 
 from __future__ import annotations
 
+import functools
 import itertools
-from collections.abc import Sequence
+import math
+from collections.abc import Callable, Sequence
 
 import torch
 from gymnasium import spaces
 from torch import nn
+
+from wrappers.graph import GEOMETRY
 
 
 def tracklet_shape(who: str, observation_space: spaces.Space) -> tuple[int, int]:
@@ -94,6 +99,8 @@ class TrackletGCN(nn.Module):
         observation_space: ``Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,)))``.
         hidden: output size of each graph layer; the last one is ``features_dim``.
         who: the name in error messages (the wrapping class's).
+        layer: makes a graph layer from its input and output sizes (the paper's
+            :class:`GCNLayer`).
     """
 
     def __init__(
@@ -101,21 +108,120 @@ class TrackletGCN(nn.Module):
         observation_space: spaces.Dict,
         hidden: Sequence[int] = (128, 128),
         who: str = "TrackletGCN",
+        layer: Callable[[int, int], nn.Module] = GCNLayer,
     ) -> None:
         _, size = tracklet_shape(who, observation_space)
         hidden = layer_sizes(who, hidden)
         super().__init__()
         self.features_dim = hidden[-1]
-        self.layers = nn.ModuleList(GCNLayer(a, b) for a, b in itertools.pairwise((size, *hidden)))
+        self.layers = nn.ModuleList(layer(a, b) for a, b in itertools.pairwise((size, *hidden)))
 
     def forward(self, observations: dict[str, torch.Tensor]) -> torch.Tensor:
         real = observations["mask"][..., None] > 0.5
         weight = real.to(observations["nodes"].dtype)
-        nodes = observations["nodes"] * weight
-        for layer in self.layers:
-            nodes = layer(nodes, weight)
+        nodes = self.convolve(observations["nodes"] * weight, weight)
         pooled = nodes.masked_fill(~real, float("-inf")).amax(dim=1)
         return torch.where(real.any(dim=1), pooled, torch.zeros_like(pooled))
+
+    def convolve(self, nodes: torch.Tensor, real: torch.Tensor) -> torch.Tensor:
+        """The graph layers on ``nodes`` ``(B, K + 1, D)`` (zeros on padding), ``real``
+        ``(B, K + 1, 1)`` (1 on the real nodes)."""
+        for layer in self.layers:
+            nodes = layer(nodes, real)
+        return nodes
+
+
+class TypedGCNLayer(nn.Module):
+    """A graph convolution with one ``W_other`` per sender role (a typed, or relational, GCN):
+    ``relu((P_i W_self + sum_{j != i} P_j W_other[role(j)]) / (K + 1))``.
+
+    The paper's layer (:class:`GCNLayer`) sends every other node through one matrix, so the
+    sum over many teammates shares its channels with the ball's and the target's nodes; here
+    each role has its own. With one role it is the paper's layer. A node without a role (no
+    category set in its latest frame: a blanked frame, ``unseen="blank"``) sends nothing and
+    keeps its own term. Not the paper's Eq. 1: an option beside it (``--arch typed_gcn``).
+
+    Computed as ``relu((P_i (W_self - W_other[role(i)]) + sum_r S_r W_other[r]) / (K + 1))``
+    with ``S_r`` the sum of role ``r``'s nodes: one product per node (with its role's matrix)
+    and one per role and graph, instead of one per node and role (training 1.66x faster end
+    to end, navigation N = 3; docs/benchmarks.md).
+
+    Args:
+        in_features: node feature size of the input.
+        out_features: node feature size of the output.
+        roles: number of roles (the width of the role one-hot).
+    """
+
+    def __init__(self, in_features: int, out_features: int, roles: int) -> None:
+        super().__init__()
+        self.w_self = nn.Linear(in_features, out_features, bias=True)
+        self.w_other = nn.Parameter(torch.empty(roles, in_features, out_features))
+        bound = 1.0 / math.sqrt(in_features)  # nn.Linear's default initialisation range
+        nn.init.uniform_(self.w_other, -bound, bound)
+
+    def forward(
+        self, nodes: torch.Tensor, sender: torch.Tensor, groups: Sequence[torch.Tensor]
+    ) -> torch.Tensor:
+        """``nodes`` ``(B, n, F)``, ``sender`` ``(B, n, R)`` (each real node's role one-hot,
+        zeros on padding), ``groups`` (per role, then for the nodes without one, their indices
+        in ``nodes`` flattened to ``(B * n, F)``) to new nodes ``(B, n, F_out)``; padding
+        nodes' outputs are zeros."""
+        batch, n, size = nodes.shape
+        sums = torch.einsum("bnr,bnf->brf", sender, nodes)
+        total = sums.flatten(1) @ self.w_other.flatten(0, 1)
+        w_self = self.w_self.weight.T
+        flat = nodes.reshape(batch * n, size)
+        own = flat.new_zeros(batch * n, w_self.shape[1])
+        for rows, w in zip(groups, (*(w_self - self.w_other), w_self), strict=True):
+            own = own.index_add(0, rows, flat[rows] @ w)
+        own = own.view(batch, n, -1) + self.w_self.bias
+        return torch.relu((own + total[:, None]) / n)
+
+
+class TypedTrackletGCN(TrackletGCN):
+    """:class:`TrackletGCN` with :class:`TypedGCNLayer`: the same masking and max-pool.
+
+    A node's role is the category one-hot of its latest frame (the first columns of its
+    features: ``self``, ``teammate``, then each non-team role, as
+    ``wrappers.SemanticTrackletWrapper`` lays them out), so the network needs ``history``,
+    the frames per node, to find it.
+
+    Args:
+        observation_space: ``Dict(nodes=Box((K + 1, D)), mask=Box((K + 1,)))``.
+        hidden: output size of each graph layer; the last one is ``features_dim``.
+        history: frames per node (``D = history x (roles + len(GEOMETRY))``).
+        who: the name in error messages (the wrapping class's).
+    """
+
+    def __init__(
+        self,
+        observation_space: spaces.Dict,
+        hidden: Sequence[int] = (128, 128),
+        history: int = 4,
+        who: str = "TypedTrackletGCN",
+    ) -> None:
+        _, size = tracklet_shape(who, observation_space)
+        frame = size // history if history > 0 and size % history == 0 else 0
+        if frame <= len(GEOMETRY):
+            raise ValueError(
+                f"{who}: node size {size} is not history={history} frames of roles plus "
+                f"{len(GEOMETRY)} geometry columns; pass the wrapper's history"
+            )
+        roles = frame - len(GEOMETRY)
+        super().__init__(
+            observation_space, hidden, who, functools.partial(TypedGCNLayer, roles=roles)
+        )
+        self.roles = roles
+
+    def convolve(self, nodes: torch.Tensor, real: torch.Tensor) -> torch.Tensor:
+        sender = nodes[..., : self.roles]
+        has_role = sender.amax(dim=-1) > 0.5
+        role = torch.where(has_role, sender.argmax(dim=-1), self.roles)
+        role = torch.where(real[..., 0] > 0.5, role, -1).flatten()
+        groups = [(role == r).nonzero().squeeze(1) for r in range(self.roles + 1)]
+        for layer in self.layers:
+            nodes = layer(nodes, sender, groups)
+        return nodes
 
 
 def relu_mlp(width: int, hidden: tuple[int, ...]) -> nn.Sequential:
@@ -234,21 +340,25 @@ class ImageCNN(nn.Module):
 
 
 def features_network(
-    arch: str, observation_space: spaces.Space, width: int, layers: int
+    arch: str, observation_space: spaces.Space, width: int, layers: int, history: int = 4
 ) -> nn.Module:
-    """The shared network of an architecture (``cnn``, ``mlp``, ``gcn``) on a space.
+    """The shared network of an architecture (``cnn``, ``mlp``, ``gcn``, ``typed_gcn``) on a
+    space.
 
     ``mlp`` on a flat ``Box`` is :class:`VectorMLP` (state vectors), on a tracklet ``Dict``
     :class:`TrackletMLP`. ``width`` is the features size; ``layers`` the number of graph or MLP
-    layers (``PPOConfig.features_dim`` and ``PPOConfig.gcn_layers``).
+    layers; ``history`` the frames per tracklet node (``PPOConfig.features_dim``,
+    ``PPOConfig.gcn_layers`` and ``PPOConfig.history``).
     """
     hidden = [width] * layers
     if arch == "cnn":
         return ImageCNN(observation_space, features_dim=width)
     if arch == "gcn":
         return TrackletGCN(observation_space, hidden)
+    if arch == "typed_gcn":
+        return TypedTrackletGCN(observation_space, hidden, history)
     if arch == "mlp" and isinstance(observation_space, spaces.Box):
         return VectorMLP(observation_space, hidden)
     if arch == "mlp":
         return TrackletMLP(observation_space, hidden)
-    raise ValueError(f"unknown architecture {arch!r}; allowed: cnn, mlp, gcn")
+    raise ValueError(f"unknown architecture {arch!r}; allowed: cnn, mlp, gcn, typed_gcn")

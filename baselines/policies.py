@@ -12,11 +12,12 @@ from stable_baselines3.common.policies import MultiInputActorCriticPolicy
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.common.vec_env import VecEnv
 
-from baselines.config import DEVICES, PPOConfig
+from baselines.config import ARCHS, DEVICES, PPOConfig
 from baselines.extractors import (
     GCNExtractor,
     SmallCNN,
     TrackletMLPExtractor,
+    TypedGCNExtractor,
     VectorMLPExtractor,
 )
 from baselines.representations import ACTOR_OBS, CRITIC_STATE, actor_observation_space
@@ -112,7 +113,7 @@ def policy_spec(
     arch: str, ppo: PPOConfig, observation_space: spaces.Space | None = None
 ) -> tuple[str | type, dict[str, Any]]:
     """SB3 policy (name or class) and ``policy_kwargs`` of an architecture (``cnn``, ``mlp``,
-    ``gcn``).
+    ``gcn``, ``typed_gcn``).
 
     Policy and value share the extractor and have separate MLP heads
     (``net_arch=dict(pi=..., vf=...)``), as in the paper. Adam (SB3's default, ``eps=1e-5``)
@@ -153,6 +154,11 @@ def policy_spec(
             "features_extractor_class": GCNExtractor,
             "features_extractor_kwargs": {"hidden": hidden},
         }
+    elif arch == "typed_gcn":
+        extractor = {
+            "features_extractor_class": TypedGCNExtractor,
+            "features_extractor_kwargs": {"hidden": hidden, "history": ppo.history},
+        }
     elif arch == "mlp" and isinstance(observation_space, spaces.Box):
         extractor = {
             "features_extractor_class": VectorMLPExtractor,
@@ -165,7 +171,7 @@ def policy_spec(
             "features_extractor_kwargs": {"hidden": hidden},
         }
     else:
-        raise ValueError(f"unknown architecture {arch!r}; allowed: cnn, mlp, gcn")
+        raise ValueError(f"unknown architecture {arch!r}; allowed: {', '.join(ARCHS)}")
     return "MultiInputPolicy", {**extractor, **heads}
 
 

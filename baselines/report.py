@@ -9,10 +9,12 @@ from typing import Any
 
 import numpy as np
 
-from baselines.config import PAIRS
+from baselines.config import EXTENSIONS, PAIRS
 from baselines.paper import TABLE1, TABLE1_COLUMNS, TABLE2, TABLE3, TABLE3_COLUMNS, TASK_TITLES
 
 Key = tuple[str, int]
+ARCH_TITLES = {"typed_gcn": "GCN, one W_other per role"}
+"""Table I's Arch. column where it is not the arch's name in capitals."""
 
 
 def _fmt(mean: float, spread: float, digits: int = 1) -> str:
@@ -80,8 +82,10 @@ def table1(
 ) -> str:
     """Table I layout: rows = baselines, columns = (task, N); each cell ours, then the paper's.
 
-    Reference runs (``REFERENCES``, e.g. State+MLP) and ``reference``, the random policy's
-    figures, are the last rows (the paper has neither). ``metric``: the runs' field to show.
+    Rows beyond the paper's (``EXTENSIONS``) and reference runs (``REFERENCES``, e.g.
+    State+MLP) follow the paper's rows where they have runs, and ``reference``, the random
+    policy's figures, is the last row (the paper has none of these). ``metric``: the runs'
+    field to show.
     """
     groups = group(results)
     head = ["Inter. Rep.", "Arch."]
@@ -95,7 +99,9 @@ def table1(
         if paper_row is None and not any(runs_by_cell):
             continue
         label = {"pixels": "None"}.get(rep, rep.capitalize())
-        cells = [label if paper_row else f"{label} (reference)", arch.upper()]
+        if not paper_row:
+            label += " (beyond the paper)" if (rep, arch) in EXTENSIONS else " (reference)"
+        cells = [label, ARCH_TITLES.get(arch, arch.upper())]
         speeds = []
         for (task, n), runs in zip(TABLE1_COLUMNS, runs_by_cell, strict=True):
             paper = _fmt(*paper_row[(task, n)]) if paper_row else "—"

@@ -33,7 +33,7 @@ from ray.rllib.env.multi_agent_env import MultiAgentEnv
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 from torch import nn
 
-from baselines.config import TrainArgs
+from baselines.config import PPOConfig, TrainArgs
 from baselines.envs import make_vmpe_vec_env
 from baselines.networks import features_network
 
@@ -138,7 +138,7 @@ class SharedPPOModule(TorchRLModule, ValueFunctionAPI):
     gains sqrt(2) for the network and the MLPs, 0.01 for the action logits, 1 for the value).
     uint8 images are scaled to ``[0, 1]`` as SB3 does.
 
-    ``model_config``: ``arch``, ``features_dim``, ``gcn_layers``, ``pi_layers``,
+    ``model_config``: ``arch``, ``features_dim``, ``gcn_layers``, ``history``, ``pi_layers``,
     ``vf_layers`` (the run's ``PPOConfig``).
     """
 
@@ -147,7 +147,11 @@ class SharedPPOModule(TorchRLModule, ValueFunctionAPI):
         space = self.observation_space
         self.scale_images = isinstance(space, spaces.Box) and space.dtype == np.uint8
         self.features = features_network(
-            cfg["arch"], space, int(cfg["features_dim"]), int(cfg["gcn_layers"])
+            cfg["arch"],
+            space,
+            int(cfg["features_dim"]),
+            int(cfg["gcn_layers"]),
+            int(cfg.get("history", PPOConfig.history)),  # checkpoints before typed_gcn lack it
         )
         width = self.features.features_dim
         self.pi, pi_width = _tanh_mlp(width, tuple(cfg["pi_layers"]))
@@ -216,6 +220,7 @@ def module_spec(
             "arch": args.arch,
             "features_dim": ppo.features_dim,
             "gcn_layers": ppo.gcn_layers,
+            "history": ppo.history,
             "pi_layers": list(ppo.pi_layers),
             "vf_layers": list(ppo.vf_layers),
         },

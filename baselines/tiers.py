@@ -12,7 +12,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from baselines.config import BASELINES, REFERENCES, PPOConfig, TrainArgs, is_football
+from baselines.config import (
+    BASELINES,
+    EXTENSIONS,
+    REFERENCES,
+    PPOConfig,
+    TrainArgs,
+    is_football,
+)
 
 RANDOM_REPEATS = 10
 """Evaluations of the random policy per seed (like the final metric's ten evaluations)."""
@@ -48,6 +55,8 @@ class Tier:
             from the state vectors; still the same for every representation of the cell.
         references: also run the reference pairs (``baselines.config.REFERENCES``, e.g.
             State+MLP on the ground-truth vectors) on every Table I cell and seed.
+        extensions: also run the pairs beyond the paper's (``baselines.config.EXTENSIONS``,
+            Tracklets+TypedGCN) on every Table I cell and seed (not in Table II).
         pairs: the (representation, architecture) pairs of the comparison (default: every one
             of ``baselines.config.BASELINES``).
         eval_every_episodes: evaluate every this many training episodes instead of spreading
@@ -69,6 +78,7 @@ class Tier:
     dropout_unseen: tuple[str, ...] = ("keep", "blank")
     ppo: PPOConfig = field(default_factory=PPOConfig)
     references: bool = True
+    extensions: bool = False
     cell_timesteps: dict[tuple[str, int], int] = field(default_factory=dict)
     cell_ppo: dict[tuple[str, int], dict[str, Any]] = field(default_factory=dict)
     pairs: tuple[tuple[str, str], ...] | None = None
@@ -157,6 +167,7 @@ TIERS: dict[str, Tier] = {
         # (docs/results/push_1m).
         cell_timesteps={("push", 3): 9_000_000, ("push", 6): 10_000_000},
         cell_ppo={("push", 6): {"learning_rate": 3e-4}},
+        extensions=True,
     ),
     "large": Tier(
         "large",
@@ -208,11 +219,11 @@ def plan(tier: Tier, out: Path) -> list[TrainArgs]:
             for rate in rates:
                 for seed in tier.seeds:
                     runs.append(_args(tier, out, task, n, "tracklets", "gcn", seed, rate, unseen))
-    if tier.references:
-        for rep, arch in REFERENCES:
-            for task, n in tier.cells:
-                for seed in tier.seeds:
-                    runs.append(_args(tier, out, task, n, rep, arch, seed, 0.0))
+    extras = (*(REFERENCES if tier.references else ()), *(EXTENSIONS if tier.extensions else ()))
+    for rep, arch in extras:
+        for task, n in tier.cells:
+            for seed in tier.seeds:
+                runs.append(_args(tier, out, task, n, rep, arch, seed, 0.0))
     return runs
 
 

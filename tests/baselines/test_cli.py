@@ -179,8 +179,9 @@ def test_plan_estimates_every_run_of_the_paper_tier(tmp_path: Path) -> None:
     log = io.StringIO()
     hours = print_plan(TIERS["paper"], tmp_path, jobs=1, log=log)
     lines = log.getvalue().splitlines()
-    # Table I: 6 columns x 5 pairs x 3 seeds; Table II: 3 rows x (3 rates kept + 4 blank) x 3
-    assert len(lines) == len(plan(TIERS["paper"], tmp_path)) + 2 == 90 + 63 + 2
+    # Table I: 6 columns x 6 pairs (the paper's 4, State+MLP, Tracklets+TypedGCN) x 3 seeds;
+    # Table II: 3 rows x (3 rates kept + 4 blank) x 3
+    assert len(lines) == len(plan(TIERS["paper"], tmp_path)) + 2 == 108 + 63 + 2
     assert "left out" not in lines[-1]  # every representation and team size was measured
     assert 0 < hours < float("inf")
     assert all(line.strip().endswith(" min") for line in lines[1:-1])
@@ -194,8 +195,8 @@ def test_plan_estimates_every_run_of_the_paper_tier(tmp_path: Path) -> None:
     log = io.StringIO()
     left = print_plan(TIERS["paper"], tmp_path, jobs=1, log=log)
     lines = log.getvalue().splitlines()
-    assert "153 runs, 1 finished" in lines[0] and lines[1].endswith("finished (10 min)")
-    assert 0 < left < hours and "of the 152 runs to train" in lines[-1]
+    assert "171 runs, 1 finished" in lines[0] and lines[1].endswith("finished (10 min)")
+    assert 0 < left < hours and "of the 170 runs to train" in lines[-1]
     # An interrupted run counts only what is left after its newest checkpoint.
     from baselines.checkpoints import checkpoint_folder, mark_latest
 
@@ -212,13 +213,21 @@ def test_plan_estimates_every_run_of_the_paper_tier(tmp_path: Path) -> None:
     assert abs(int(line.rsplit("~", 1)[1].split()[0]) - before / 2) <= 1, (line, before)
 
 
-def test_plan_of_the_committed_paper_tier_has_nothing_left() -> None:
+def test_plan_of_the_committed_paper_tier_leaves_only_the_extension_runs() -> None:
+    """The paper's rows, State+MLP and Table II are all in; what is left (if anything) is
+    Tracklets+TypedGCN's (EXTENSIONS), which later sittings train."""
     import io
 
-    from baselines.reproduce import print_plan
-    from baselines.tiers import TIERS
+    from baselines.config import EXTENSIONS
+    from baselines.reproduce import finished, print_plan
+    from baselines.tiers import TIERS, plan
 
     log = io.StringIO()
     out = Path(__file__).parents[2] / "docs" / "results" / "paper"
-    assert print_plan(TIERS["paper"], out, jobs=1, log=log) == 0.0
-    assert log.getvalue().splitlines()[-1] == "nothing left to train: all 153 runs are finished"
+    left = print_plan(TIERS["paper"], out, jobs=1, log=log)
+    todo = [a for a in plan(TIERS["paper"], out) if finished(a) is None]
+    assert all((a.repr, a.arch) in EXTENSIONS for a in todo), [Path(a.out).name for a in todo]
+    if todo:
+        assert left > 0 and f"of the {len(todo)} run" in log.getvalue().splitlines()[-1]
+    else:
+        assert log.getvalue().splitlines()[-1] == "nothing left to train: all 171 runs are finished"

@@ -47,7 +47,7 @@ def test_tables_are_derived_from_one_source() -> None:
     assert tuple(vmpe_part.values()) == vmpe.TASKS
     assert TASKS == {**vmpe_part, **{t: s for t, (s, _) in FOOTBALL_TASKS.items()}}
     assert REPRS == ("pixels", "segmentation", "tracklets", "state")
-    assert ARCHS == ("cnn", "mlp", "gcn")
+    assert ARCHS == ("cnn", "mlp", "gcn", "typed_gcn")
     assert {rep for rep, _ in PAIRS} == set(REPRS)
     actions = {a.dest: a for a in build_parser()._actions}
     assert tuple(actions["task"].choices) == tuple(TASKS)

@@ -57,7 +57,7 @@ def test_a_cell_s_own_ppo_values_reach_every_run_of_that_cell_and_no_other(
     push6, others = [], []
     for args in plan(tier, tmp_path):
         (push6 if (args.task, args.agents) == ("push", 6) else others).append(args)
-    assert len(push6) == 15
+    assert len(push6) == 18  # 6 pairs (the paper's 4, State+MLP, Tracklets+TypedGCN) x 3 seeds
     assert {a.ppo for a in push6} == {dataclasses.replace(tier.ppo, learning_rate=3e-4)}
     assert {a.ppo for a in others} == {tier.ppo}
     assert tier.ppo_text().endswith("; push N=6: learning_rate=0.0003 (every representation alike)")
@@ -78,3 +78,13 @@ def test_a_cell_s_ppo_value_for_a_field_that_does_not_exist_is_refused_by_name()
             dropout_cells=(),
             cell_ppo={("navigation", 3): {"lr": 3e-4}},
         )
+
+
+def test_the_paper_tier_runs_the_extension_on_table_i_only(tmp_path: Path) -> None:
+    runs = plan(TIERS["paper"], tmp_path)
+    typed = [a for a in runs if a.arch == "typed_gcn"]
+    cells = {(a.task, a.agents) for a in typed}
+    assert len(typed) == 18 and cells == set(TIERS["paper"].cells)
+    assert all(a.drop_rate == 0 and a.unseen == "keep" for a in typed)
+    assert {Path(a.out).name for a in typed} >= {"push_N6_tracklets_typed_gcn_s2"}
+    assert not any(a.arch == "typed_gcn" for a in plan(TIERS["cpu"], tmp_path))
