@@ -19,7 +19,11 @@ untracked driver and the new records), with only ``ORDER`` changed:
   (the spawned workers import this file).
 - ``ed40ffc``: two processes at once, ``run_driver.py mlp`` (push N = 3 Tracklets+MLP seeds 1
   and 2, then push N = 6 Tracklets+MLP) and ``run_driver.py gcn`` (push N = 6 Tracklets+GCN),
-  ``jobs=1`` each, as ``STREAMS`` below.
+  ``jobs=1`` each.
+- ``Tracklets+TypedGCN``, the extension row (2026-12-25 on): run in place, from the root of a
+  clean worktree, ``python docs/results/paper/driver.py STREAM /work/runs/typed`` (the runs'
+  directories outside the worktree, so the records name a clean commit), two streams at once,
+  as ``STREAMS`` below.
 """
 
 import dataclasses
@@ -32,12 +36,15 @@ from baselines.tiers import TIERS
 
 rp.available_cores = lambda: 1  # updates on one thread: the machine is shared (how, not what)
 
+TYPED = "Tracklets+TypedGCN"
 STREAMS = {
     "mlp": [("push", 3, "Tracklets+MLP"), ("push", 6, "Tracklets+MLP")],
     "gcn": [("push", 6, "Tracklets+GCN")],
+    "typed_long": [("push", 3, TYPED)],
+    "typed_short": [(t, n, TYPED) for n in (3, 6) for t in ("navigation", "prey_predator")],
 }
 if __name__ == "__main__":
-    out = Path("docs/results/paper")
+    out = Path(sys.argv[2] if len(sys.argv) > 2 else "docs/results/paper")
     for task, n, name in STREAMS[sys.argv[1]]:
         tier = dataclasses.replace(TIERS["paper"], cells=((task, n),), dropout_cells=())
         reproduce(tier, out, jobs=1, log=sys.stdout, only=(name,))
