@@ -53,6 +53,8 @@ class Tier:
         cell_ppo: a ``(task, N)`` cell's own values of some :class:`PPOConfig` fields
             (``{"learning_rate": 3e-4}``), where the shared ones do not learn that cell even
             from the state vectors; still the same for every representation of the cell.
+            Fields only the tracklets read (:data:`TRACKLET_FIELDS`: ``k``, ``history``)
+            reach the tracklet runs alone, so the other runs of the cell keep their identity.
         references: also run the reference pairs (``baselines.config.REFERENCES``, e.g.
             State+MLP on the ground-truth vectors) on every Table I cell and seed.
         extensions: also run the pairs beyond the paper's (``baselines.config.EXTENSIONS``,
@@ -110,9 +112,14 @@ class Tier:
         extra = "".join(f"; {t} N={n}: {b:,}" for (t, n), b in sorted(self.cell_timesteps.items()))
         return f"{self.timesteps:,} agent-steps per run{extra} (every representation alike)"
 
-    def ppo_of(self, task: str, n: int) -> PPOConfig:
-        """PPO hyperparameters of every run of ``task`` with ``n`` agents."""
-        return dataclasses.replace(self.ppo, **self.cell_ppo.get((task, n), {}))
+    def ppo_of(self, task: str, n: int, representation: str = "tracklets") -> PPOConfig:
+        """PPO hyperparameters of the runs of ``representation`` on ``task`` with ``n``
+        agents: the cell's own values, but for the tracklet-only ones on other
+        representations."""
+        overrides = self.cell_ppo.get((task, n), {})
+        if representation != "tracklets":
+            overrides = {k: v for k, v in overrides.items() if k not in TRACKLET_FIELDS}
+        return dataclasses.replace(self.ppo, **overrides)
 
     def ppo_text(self) -> str:
         """The hyperparameters in words, for the report: the shared ones, then each cell's own."""
@@ -120,11 +127,19 @@ class Tier:
             f"{f.name}={getattr(self.ppo, f.name)}" for f in dataclasses.fields(self.ppo)
         )
         cells = "".join(
-            f"; {t} N={n}: " + ", ".join(f"{k}={v}" for k, v in sorted(overrides.items()))
+            f"; {t} N={n}: "
+            + ", ".join(
+                f"{k}={v}" + (" (tracklets)" if k in TRACKLET_FIELDS else "")
+                for k, v in sorted(overrides.items())
+            )
             for (t, n), overrides in sorted(self.cell_ppo.items())
         )
         return shared + cells + (" (every representation alike)" if cells else "")
 
+
+TRACKLET_FIELDS = ("k", "history")
+"""The :class:`PPOConfig` fields only the tracklet representations read (the graph's size and
+frames per node)."""
 
 N3 = (("navigation", 3), ("prey_predator", 3), ("push", 3))
 TABLE2_ROWS = (("navigation", 3), ("prey_predator", 6), ("push", 3))
@@ -164,9 +179,12 @@ TIERS: dict[str, Tier] = {
         # 50 steps (docs/results/push_1m). On push N = 6 the shared learning rate learns
         # nothing up to 10M, the state vectors included; SB3's default 3e-4, chosen on the
         # state vectors only as the shared values were, learns it by 10M on 2 of 3 seeds
-        # (docs/results/push_1m).
+        # (docs/results/push_1m). Its tracklets take K = 7, every object: with K = 6 a
+        # gathered team's graphs lose the target, and a scripted pusher reading them plays at
+        # random's level (-681.2; -412.0 with K = 7; scripts/push_scripted_policy.py), so K,
+        # like the learning rate, is chosen with no learner of the comparison.
         cell_timesteps={("push", 3): 9_000_000, ("push", 6): 10_000_000},
-        cell_ppo={("push", 6): {"learning_rate": 3e-4}},
+        cell_ppo={("push", 6): {"learning_rate": 3e-4, "k": 7}},
         extensions=True,
     ),
     "large": Tier(
@@ -256,7 +274,7 @@ def _args(
         eval_deterministic=tier.eval_deterministic,
         checkpoints=max(CHECKPOINTS, math.ceil(tier.budget(task, n) / CHECKPOINT_EVERY)),
         progress=False,
-        ppo=tier.ppo_of(task, n),
+        ppo=tier.ppo_of(task, n, rep),
     )
 
 

@@ -213,9 +213,10 @@ def test_plan_estimates_every_run_of_the_paper_tier(tmp_path: Path) -> None:
     assert abs(int(line.rsplit("~", 1)[1].split()[0]) - before / 2) <= 1, (line, before)
 
 
-def test_plan_of_the_committed_paper_tier_leaves_only_the_extension_runs() -> None:
+def test_plan_of_the_committed_paper_tier_leaves_only_the_runs_it_grew_by() -> None:
     """The paper's rows, State+MLP and Table II are all in; what is left (if anything) is
-    Tracklets+TypedGCN's (EXTENSIONS), which later sittings train."""
+    Tracklets+TypedGCN's (EXTENSIONS) and push N = 6's tracklet runs at K = 7, which later
+    sittings train."""
     import io
 
     from baselines.config import EXTENSIONS
@@ -226,7 +227,12 @@ def test_plan_of_the_committed_paper_tier_leaves_only_the_extension_runs() -> No
     out = Path(__file__).parents[2] / "docs" / "results" / "paper"
     left = print_plan(TIERS["paper"], out, jobs=1, log=log)
     todo = [a for a in plan(TIERS["paper"], out) if finished(a) is None]
-    assert all((a.repr, a.arch) in EXTENSIONS for a in todo), [Path(a.out).name for a in todo]
+    grown = [
+        a
+        for a in todo
+        if (a.repr, a.arch) in EXTENSIONS or (a.task, a.agents, a.repr) == ("push", 6, "tracklets")
+    ]
+    assert grown == todo, [Path(a.out).name for a in todo]
     if todo:
         assert left > 0 and f"of the {len(todo)} run" in log.getvalue().splitlines()[-1]
     else:

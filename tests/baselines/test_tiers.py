@@ -51,16 +51,21 @@ def test_the_paper_tier_gives_push_its_own_budgets_for_every_run_of_the_cell(
 def test_a_cell_s_own_ppo_values_reach_every_run_of_that_cell_and_no_other(
     tmp_path: Path,
 ) -> None:
-    """The paper tier's push N = 6 trains every representation with learning rate 3e-4; every
-    other run keeps the shared PPOConfig."""
+    """The paper tier's push N = 6 trains every representation with learning rate 3e-4, and
+    its tracklets with K = 7 (a field the other representations do not read, so their runs
+    keep K = 6 and their identity); every other run keeps the shared PPOConfig."""
     tier = TIERS["paper"]
     push6, others = [], []
     for args in plan(tier, tmp_path):
         (push6 if (args.task, args.agents) == ("push", 6) else others).append(args)
     assert len(push6) == 18  # 6 pairs (the paper's 4, State+MLP, Tracklets+TypedGCN) x 3 seeds
-    assert {a.ppo for a in push6} == {dataclasses.replace(tier.ppo, learning_rate=3e-4)}
+    lr = dataclasses.replace(tier.ppo, learning_rate=3e-4)
+    assert {a.ppo for a in push6 if a.repr == "tracklets"} == {dataclasses.replace(lr, k=7)}
+    assert {a.ppo for a in push6 if a.repr != "tracklets"} == {lr}
     assert {a.ppo for a in others} == {tier.ppo}
-    assert tier.ppo_text().endswith("; push N=6: learning_rate=0.0003 (every representation alike)")
+    assert tier.ppo_text().endswith(
+        "; push N=6: k=7 (tracklets), learning_rate=0.0003 (every representation alike)"
+    )
     assert "(every representation alike)" not in TIERS["cpu"].ppo_text()
 
 

@@ -42,6 +42,8 @@ STREAMS = {
     "gcn": [("push", 6, "Tracklets+GCN")],
     "typed_long": [("push", 3, TYPED)],
     "typed_short": [(t, n, TYPED) for n in (3, 6) for t in ("navigation", "prey_predator")],
+    "typed_push6": [("push", 6, TYPED)],
+    "push6_k7": [("push", 6, "Tracklets+GCN"), ("push", 6, "Tracklets+MLP")],
 }
 if __name__ == "__main__":
     out = Path(sys.argv[2] if len(sys.argv) > 2 else "docs/results/paper")
