@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import functools
 import itertools
-import math
 from collections.abc import Callable, Sequence
 
 import torch
@@ -143,8 +142,8 @@ class TypedGCNLayer(nn.Module):
 
     Computed as ``relu((P_i (W_self - W_other[role(i)]) + sum_r S_r W_other[r]) / (K + 1))``
     with ``S_r`` the sum of role ``r``'s nodes: one product per node (with its role's matrix)
-    and one per role and graph, instead of one per node and role (training 1.66x faster end
-    to end, navigation N = 3; docs/benchmarks.md).
+    and one per role and graph, instead of one per node and role (training 1.4x to 1.7x faster
+    end to end, navigation N = 3; docs/benchmarks.md).
 
     Args:
         in_features: node feature size of the input.
@@ -154,10 +153,12 @@ class TypedGCNLayer(nn.Module):
 
     def __init__(self, in_features: int, out_features: int, roles: int) -> None:
         super().__init__()
+        # One Linear per role, as the paper's layer has one for W_other: the policies'
+        # initialisation (SB3's and the RLlib module's orthogonal one) treats them alike.
+        self.w_other = nn.ModuleList(
+            nn.Linear(in_features, out_features, bias=False) for _ in range(roles)
+        )
         self.w_self = nn.Linear(in_features, out_features, bias=True)
-        self.w_other = nn.Parameter(torch.empty(roles, in_features, out_features))
-        bound = 1.0 / math.sqrt(in_features)  # nn.Linear's default initialisation range
-        nn.init.uniform_(self.w_other, -bound, bound)
 
     def forward(
         self, nodes: torch.Tensor, sender: torch.Tensor, groups: Sequence[torch.Tensor]
@@ -165,14 +166,15 @@ class TypedGCNLayer(nn.Module):
         """``nodes`` ``(B, n, F)``, ``sender`` ``(B, n, R)`` (each real node's role one-hot,
         zeros on padding), ``groups`` (per role, then for the nodes without one, their indices
         in ``nodes`` flattened to ``(B * n, F)``) to new nodes ``(B, n, F_out)``; padding
-        nodes' outputs are zeros."""
+        nodes' outputs are not used (no role sends them, the pooling leaves them out)."""
         batch, n, size = nodes.shape
+        w_other = torch.stack([m.weight.T for m in self.w_other])  # (R, F, F_out)
         sums = torch.einsum("bnr,bnf->brf", sender, nodes)
-        total = sums.flatten(1) @ self.w_other.flatten(0, 1)
+        total = sums.flatten(1) @ w_other.flatten(0, 1)
         w_self = self.w_self.weight.T
         flat = nodes.reshape(batch * n, size)
         own = flat.new_zeros(batch * n, w_self.shape[1])
-        for rows, w in zip(groups, (*(w_self - self.w_other), w_self), strict=True):
+        for rows, w in zip(groups, (*(w_self - w_other), w_self), strict=True):
             own = own.index_add(0, rows, flat[rows] @ w)
         own = own.view(batch, n, -1) + self.w_self.bias
         return torch.relu((own + total[:, None]) / n)

@@ -11,8 +11,12 @@ import pytest
 import torch
 from gymnasium import spaces
 
+import vmpe
+from baselines.config import PPOConfig
 from baselines.extractors import GCNExtractor, TypedGCNExtractor
 from baselines.networks import TypedTrackletGCN, features_network
+from baselines.policies import make_model
+from baselines.representations import TrackletVecEnv
 from baselines.train import main
 from wrappers.graph import GEOMETRY
 
@@ -57,7 +61,7 @@ def typed_formula(net: TypedTrackletGCN, obs: dict[str, torch.Tensor]) -> torch.
                 for j in range(ROWS):
                     if j != i and mask[b, j] > 0:
                         for r in range(ROLES):
-                            h = h + role[b, j, r] * (nodes[b, j] @ layer.w_other[r])
+                            h = h + role[b, j, r] * layer.w_other[r](nodes[b, j])
                 out[b, i] = torch.relu(h / ROWS)
         nodes = out
     return nodes.masked_fill(mask[..., None] == 0, float("-inf")).amax(dim=1)
@@ -78,7 +82,8 @@ def test_with_one_w_other_for_every_role_it_is_the_papers_gcn() -> None:
     paper = GCNExtractor(space(), (16, 12)).double()
     with torch.no_grad():
         for t, p in zip(typed.core.layers, paper.core.layers, strict=True):
-            t.w_other.copy_(p.w_other.weight.T.expand_as(t.w_other))
+            for w in t.w_other:
+                w.load_state_dict(p.w_other.state_dict())
             t.w_self.load_state_dict(p.w_self.state_dict())
     obs = observations(1)
     obs["nodes"][2, 4, 0] = 1.0  # every real node has a role, as every node sends in the paper's
@@ -111,9 +116,9 @@ def test_a_roles_matrix_sees_only_that_roles_nodes() -> None:
     roles = obs["nodes"][..., :ROLES].argmax(dim=-1)
     obs["nodes"][..., :ROLES][roles == ROLES - 1] = torch.eye(ROLES, dtype=torch.float64)[0]
     net(obs).sum().backward()
-    grad = net.layers[0].w_other.grad
-    assert torch.equal(grad[ROLES - 1], torch.zeros_like(grad[ROLES - 1]))
-    assert all(grad[r].abs().sum() > 0 for r in range(ROLES - 1))
+    grads = [w.weight.grad for w in net.layers[0].w_other]
+    assert torch.equal(grads[-1], torch.zeros_like(grads[-1]))
+    assert all(g.abs().sum() > 0 for g in grads[:-1])
 
 
 def test_a_node_size_that_is_not_the_history_is_refused() -> None:
@@ -134,3 +139,16 @@ def test_trains_from_the_cli_and_records_its_row(tmp_path: Path) -> None:
     record = json.loads((out / "results.json").read_text())
     assert record["baseline"] == "Tracklets+TypedGCN" and record["status"] == "done"
     assert np.isfinite(record["final_metric"])
+
+
+def test_the_policy_initialises_every_w_other_as_the_papers_gcn_its_one() -> None:
+    """SB3's orthogonal initialisation (gain sqrt(2)) reaches each role's matrix, as it reaches
+    the paper's W_other: the two rows differ in the layer, not in the initial scale."""
+    venv = TrackletVecEnv(vmpe.vector_env("cooperative_navigation_v1", 4, N=3))
+    ppo = PPOConfig(num_arenas=4)
+    paper = make_model("gcn", venv, ppo, seed=0, device="cpu").policy.features_extractor
+    typed = make_model("typed_gcn", venv, ppo, seed=0, device="cpu").policy.features_extractor
+    for t, p in zip(typed.core.layers, paper.core.layers, strict=True):
+        gram = p.w_other.weight.T @ p.w_other.weight
+        for w in t.w_other:
+            assert torch.allclose(w.weight.T @ w.weight, gram, atol=1e-5)  # both 2 x orthogonal

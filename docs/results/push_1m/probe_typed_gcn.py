@@ -20,6 +20,7 @@ A probe for docs/results/push_1m/README.md, not part of the package.
 from __future__ import annotations
 
 import itertools
+import math
 import sys
 from collections.abc import Sequence
 
@@ -27,7 +28,6 @@ import torch
 from gymnasium import spaces
 from torch import nn
 
-import baselines.networks
 import baselines.policies
 from baselines.config import PPOConfig
 from baselines.extractors import _CoreExtractor
@@ -38,12 +38,15 @@ from wrappers.graph import GEOMETRY
 HISTORY = PPOConfig.history
 
 
-class TypedGCNLayer(baselines.networks.TypedGCNLayer):
-    """``relu((P_i W_self + sum_{j != i} P_j W_other[role(j)]) / (K + 1))`` on real nodes, in
-    this probe's first form: every node through every role's matrix. The package's
-    ``baselines.networks.TypedGCNLayer`` (the same parameters, made in the same order) computes
-    the same function in grouped products (``--arch typed_gcn``); this form is what the probe's
-    records were made with."""
+class TypedGCNLayer(nn.Module):
+    """``relu((P_i W_self + sum_{j != i} P_j W_other[role(j)]) / (K + 1))`` on real nodes."""
+
+    def __init__(self, in_features: int, out_features: int, roles: int) -> None:
+        super().__init__()
+        self.w_self = nn.Linear(in_features, out_features, bias=True)
+        self.w_other = nn.Parameter(torch.empty(roles, in_features, out_features))
+        bound = 1.0 / math.sqrt(in_features)  # nn.Linear's default initialisation range
+        nn.init.uniform_(self.w_other, -bound, bound)
 
     def forward(self, nodes: torch.Tensor, sender: torch.Tensor) -> torch.Tensor:
         """``nodes`` ``(B, n, F)``, ``sender`` ``(B, n, R)``: the role one-hot of each real node
