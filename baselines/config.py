@@ -113,7 +113,7 @@ EXTENSIONS: dict[tuple[str, str], str] = {("tracklets", "typed_gcn"): "Tracklets
 """Representations beyond the paper's: the tracklet graph into a GCN with one ``W_other`` per
 node role (``baselines.networks.TypedGCNLayer``) instead of the paper's one. On push N = 6 the
 paper's layer sums five teammates' nodes through the same matrix as the ball's and the
-target's; with a matrix per role the tracklets learn that task (docs/results/push_1m)."""
+target's; a matrix per role keeps them apart (its results: docs/results/push_1m)."""
 
 PAIRS: dict[tuple[str, str], str] = {**BASELINES, **EXTENSIONS, **REFERENCES}
 """Every (representation, architecture) pair that can be trained."""

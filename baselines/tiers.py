@@ -112,7 +112,7 @@ class Tier:
         extra = "".join(f"; {t} N={n}: {b:,}" for (t, n), b in sorted(self.cell_timesteps.items()))
         return f"{self.timesteps:,} agent-steps per run{extra} (every representation alike)"
 
-    def ppo_of(self, task: str, n: int, representation: str = "tracklets") -> PPOConfig:
+    def ppo_of(self, task: str, n: int, representation: str) -> PPOConfig:
         """PPO hyperparameters of the runs of ``representation`` on ``task`` with ``n``
         agents: the cell's own values, but for the tracklet-only ones on other
         representations."""
