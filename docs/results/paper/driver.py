@@ -23,7 +23,9 @@ untracked driver and the new records), with only ``ORDER`` changed:
 - ``Tracklets+TypedGCN``, the extension row (2026-12-25 on): run in place, from the root of a
   clean worktree, ``python docs/results/paper/driver.py STREAM /work/runs/typed`` (the runs'
   directories outside the worktree, so the records name a clean commit), two streams at once,
-  as ``STREAMS`` below.
+  as ``STREAMS`` below. ``typed_push6``'s seeds 1 and 2 were finished two at once, with
+  ``2`` as a third argument (``JOBS``; from a copy of this loop, ``/work/probe/typed6_jobs2.py``,
+  which the records name).
 """
 
 import dataclasses
@@ -47,6 +49,8 @@ STREAMS = {
 }
 if __name__ == "__main__":
     out = Path(sys.argv[2] if len(sys.argv) > 2 else "docs/results/paper")
+    jobs = int(sys.argv[3]) if len(sys.argv) > 3 else 1  # runs at once, one thread each
+    rp.available_cores = lambda: jobs
     for task, n, name in STREAMS[sys.argv[1]]:
         tier = dataclasses.replace(TIERS["paper"], cells=((task, n),), dropout_cells=())
-        reproduce(tier, out, jobs=1, log=sys.stdout, only=(name,))
+        reproduce(tier, out, jobs=jobs, log=sys.stdout, only=(name,))
