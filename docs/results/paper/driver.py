@@ -36,8 +36,6 @@ import baselines.reproduce as rp
 from baselines.reproduce import reproduce
 from baselines.tiers import TIERS
 
-rp.available_cores = lambda: 1  # updates on one thread: the machine is shared (how, not what)
-
 TYPED = "Tracklets+TypedGCN"
 STREAMS = {
     "mlp": [("push", 3, "Tracklets+MLP"), ("push", 6, "Tracklets+MLP")],
@@ -49,8 +47,8 @@ STREAMS = {
 }
 if __name__ == "__main__":
     out = Path(sys.argv[2] if len(sys.argv) > 2 else "docs/results/paper")
-    jobs = int(sys.argv[3]) if len(sys.argv) > 3 else 1  # runs at once, one thread each
-    rp.available_cores = lambda: jobs
+    jobs = int(sys.argv[3]) if len(sys.argv) > 3 else 1  # runs at once
+    rp.available_cores = lambda: jobs  # one update thread per run: the machine is shared
     for task, n, name in STREAMS[sys.argv[1]]:
         tier = dataclasses.replace(TIERS["paper"], cells=((task, n),), dropout_cells=())
         reproduce(tier, out, jobs=jobs, log=sys.stdout, only=(name,))

@@ -5,7 +5,8 @@ SB3 initialises every ``nn.Linear`` of the features extractor orthogonally with 
 same scale. The first typed-GCN probe (``probe_typed_gcn.py``) kept its per-role ``W_other``
 as a plain parameter, which SB3 does not touch: it started at torch's default uniform range,
 ``1 / sqrt(in_features)``, 0.4x to 0.67x the orthogonal scale, and learned push N = 6; the
-same typed layer with every ``W_other`` initialised as SB3 does stayed at random's level. This
+same typed layer with every ``W_other`` initialised as SB3 does stayed at random's level on
+its first seed (seeds 1 and 2 learned later: push_1m's last section). This
 probe asks whether that initial scale, not the matrix per role, is what the paper's layer
 lacks: it trains ``python -m baselines.train`` with the paper's layer, its ``W_other`` wrapped
 so that SB3's initialisation passes it by (the same draws, the same function).
