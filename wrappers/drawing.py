@@ -102,11 +102,18 @@ def save_png(path: str | Path, image: np.ndarray) -> Path:
 
 
 def save_gif(path: str | Path, frames: Sequence[np.ndarray], fps: float = 10.0) -> Path:
-    """Write RGB frames to a looping GIF."""
+    """Write RGB frames to a looping GIF that plays at ``fps`` frames per second.
+
+    The GIF writer stores a run of identical frames once, with their durations summed, so the
+    file may hold fewer frames than given; it plays for ``len(frames) / fps`` seconds either way.
+    """
     if not frames:
         raise ValueError("save_gif: no frames to write")
+    if not fps > 0:
+        raise ValueError(f"save_gif: fps must be > 0, got {fps!r}")
     path = Path(path)
-    imageio.mimwrite(path, list(frames), format="gif", duration=1.0 / fps, loop=0)
+    # imageio's Pillow writer takes the frame duration in milliseconds
+    imageio.mimwrite(path, list(frames), format="gif", duration=1000.0 / fps, loop=0)
     return path
 
 
@@ -118,8 +125,14 @@ def record_episode(
     policy: Callable[[str, Any], Any] | None = None,
     scale: int = 4,
 ) -> list[np.ndarray]:
-    """Play one episode (random actions unless ``policy(agent, obs)``) and draw every frame."""
+    """Play one episode (random actions unless ``policy(agent, obs)``) and draw every frame.
+
+    ``seed`` seeds the reset and the random actions, so the same seed draws the same frames.
+    """
     obs, _ = wrapper.reset(seed=seed)
+    if seed is not None and policy is None:
+        for i, agent_name in enumerate(wrapper.possible_agents):
+            wrapper.action_space(agent_name).seed(seed + i)
     frames = [draw_wrapper(wrapper, agent, scale=scale)]
     while wrapper.agents:
         actions = {

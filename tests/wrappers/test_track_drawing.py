@@ -7,6 +7,7 @@ from pathlib import Path
 import imageio.v2 as imageio
 import numpy as np
 import pytest
+from PIL import Image
 from wrappers_testing import PALETTE, DiscEnv
 
 from wrappers import (
@@ -40,7 +41,26 @@ def test_episode_to_gif_and_png(tmp_path: Path) -> None:
         draw_wrapper(env)
     frames = record_episode(env, agent="agent_1", seed=0, scale=2)
     assert len(frames) == 7 and frames[0].shape == (168, 168, 3)
-    gif = imageio.mimread(save_gif(tmp_path / "episode.gif", frames))
-    assert len(gif) == 7
+    again = record_episode(env, agent="agent_1", seed=0, scale=2)
+    assert all(np.array_equal(a, b) for a, b in zip(frames, again, strict=True))
+    with Image.open(save_gif(tmp_path / "episode.gif", frames, fps=5.0)) as gif:
+        durations = []
+        for i in range(gif.n_frames):
+            gif.seek(i)
+            durations.append(gif.info["duration"])
+    assert sum(durations) == 7 * 200  # ms: 7 frames at 5 fps, however many the file stores
+    with pytest.raises(ValueError, match="fps must be > 0"):
+        save_gif(tmp_path / "bad.gif", frames, fps=0)
     png = imageio.imread(save_png(tmp_path / "frame.png", frames[-1]))
     assert np.array_equal(png[..., :3], frames[-1])
+
+
+def test_gif_keeps_the_time_of_repeated_frames(tmp_path: Path) -> None:
+    black, white = np.zeros((8, 8, 3), np.uint8), np.full((8, 8, 3), 255, np.uint8)
+    with Image.open(save_gif(tmp_path / "repeat.gif", [black, black, white], fps=10)) as gif:
+        assert gif.info["loop"] == 0
+        durations = []
+        for i in range(gif.n_frames):
+            gif.seek(i)
+            durations.append(gif.info["duration"])
+    assert sum(durations) == 300
