@@ -22,6 +22,7 @@ from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecEnv, VecNormalize
 
 from baselines.policies import resolve_device
+from baselines.ppo import SplitUpdatePPO
 from baselines.results import read_json, write_json
 
 
@@ -102,7 +103,7 @@ def load_model(path: str | Path, env: VecEnv | None = None, device: str = "auto"
             f"corrupt or something else); use a model.zip written by python -m baselines.train"
         )
     try:
-        model = PPO.load(path, device=where)
+        model = SplitUpdatePPO.load(path, device=where)
     except Exception as err:  # SB3 raises many kinds for a damaged archive
         raise CheckpointError(
             f"{path} could not be loaded as a PPO model ({type(err).__name__}: {err}); the file "

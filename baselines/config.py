@@ -228,14 +228,16 @@ class TrainArgs:
         max_minutes: stop training after this wall time (0: no limit); the run then ends early.
         progress: show a progress bar.
         device: ``auto`` (a GPU where torch sees one, else the CPU), ``cpu`` or ``cuda``.
-        threads: torch threads for the PPO updates (0: every core for the CNN, one for the MLP
-            and GCN networks, whichever trains faster; ``baselines.train.update_threads``);
-            rollouts always use one, since the env work is single-threaded. How a run is
-            executed, not what it is: neither this nor ``device`` is part of
-            :meth:`identity`. It does change the last bits of the update's float sums, and
-            from there the run: the same run with 1 and 2 update threads gives other scores
-            after its first evaluations (equal in distribution, not bit for bit;
-            docs/results/main_job).
+        threads: the cores a PPO update may use (0: every core this process may use);
+            rollouts always use one, since the env work is single-threaded. An SB3 update
+            computes each minibatch in two halves (``baselines.ppo.SplitUpdatePPO``), at once
+            on two threads when it has two cores or more, each half on half the cores for the
+            CNN and on one for the MLP and GCN networks, whichever trains faster
+            (``baselines.train.update_threads``). How a run is executed, not what it is:
+            neither this nor ``device`` is part of :meth:`identity`. The MLP and GCN runs
+            compute the same, bit for bit, on any value; a CNN run's value changes the last
+            bits of its float sums, and from there the run (equal in distribution, not bit for
+            bit; docs/results/main_job).
         env_workers: processes that step the training arenas during rollouts, each a block of
             them (``baselines.workers.ShardedVecEnv``; 0: one per core, at most one per arena;
             1: in this process): the same run, bit for bit, with the env work spread over the
@@ -385,7 +387,8 @@ def check_args(args: TrainArgs) -> None:
     check_engine(args.engine, args.address, args.num_env_runners)
     if args.threads < 0:
         raise ValueError(
-            f"--threads must be >= 0 (0: every core for the CNN, one otherwise), got {args.threads}"
+            f"--threads must be >= 0 (the cores an update may use; 0: every core), "
+            f"got {args.threads}"
         )
     if not 0 <= args.env_workers <= args.ppo.num_arenas:
         raise ValueError(

@@ -48,7 +48,8 @@ class MainJobArgs:
         episodes: evaluation episodes for the trained-vs-random comparison.
         device: ``auto``, ``cpu`` or ``cuda``.
         threads: torch threads for the PPO updates (0: one, the default of every GCN run,
-            ``baselines.train.update_threads``; more change the run's last bits).
+            ``baselines.train.update_threads``, for each of the update's two halves,
+            ``baselines.ppo.SplitUpdatePPO``; more change the run's last bits).
         env_workers: processes that step the training arenas (``TrainArgs.env_workers``; 0:
             one per core; the command line's default); the scores do not depend on it.
     """

@@ -20,6 +20,7 @@ from baselines.extractors import (
     TypedGCNExtractor,
     VectorMLPExtractor,
 )
+from baselines.ppo import SplitUpdatePPO
 from baselines.representations import ACTOR_OBS, CRITIC_STATE, actor_observation_space
 
 
@@ -199,10 +200,14 @@ def make_model(
     tensorboard_log: str | None = None,
     device: str = "auto",
 ) -> PPO:
-    """A PPO model on ``venv`` with the shared hyperparameters, on ``device``."""
+    """A PPO model on ``venv`` with the shared hyperparameters, on ``device``.
+
+    Its update computes each minibatch in two halves on two threads (on the CPU;
+    :class:`baselines.ppo.SplitUpdatePPO`).
+    """
     policy, policy_kwargs = policy_spec(arch, ppo, venv.observation_space)
     rollout = venv.num_envs * ppo.n_steps
-    return PPO(
+    model = SplitUpdatePPO(
         policy,
         venv,
         learning_rate=ppo.learning_rate,
@@ -221,3 +226,5 @@ def make_model(
         device=resolve_device(device),
         verbose=0,
     )
+    model.update_parts = 2
+    return model

@@ -173,7 +173,7 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
     """Train with RLlib, evaluate by the protocol, checkpoint, and write the records."""
     require_rllib()
     from baselines import rllib_glue as glue
-    from baselines.train import prepare_run_dir, update_threads, write_results
+    from baselines.train import prepare_run_dir, update_cores, write_results
 
     check_args(args)
     if args.num_env_runners > args.ppo.num_arenas:
@@ -204,7 +204,8 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
     spec = glue.module_spec(args, eval_env.observation_space, eval_env.action_space)
     policy = glue.ModulePolicy(spec.build())
     total = args.total_timesteps()
-    threads = update_threads(args)
+    # RLlib's learner updates whole minibatches: every update core for the CNN, one otherwise
+    threads = update_cores(args) if args.threads or args.arch == "cnn" else 1
     try:
         while protocol.num_timesteps < total:
             torch.set_num_threads(threads)

@@ -161,15 +161,19 @@ class UpdateThreads(BaseCallback):
         return True
 
 
+def update_cores(args: TrainArgs) -> int:
+    """The cores a run's PPO updates may use: ``args.threads``, or (0) every core this process
+    may use."""
+    return args.threads or available_cores()
+
+
 def update_threads(args: TrainArgs) -> int:
-    """The run's update threads: ``args.threads``; by default (0) every core this process may
-    use for the CNN and one for the MLP and GCN networks."""
-    if args.threads:
-        return args.threads
+    """Torch threads for each half of an update's minibatch (``baselines.ppo``): half the
+    update's cores for the CNN, one for the MLP and GCN networks."""
     # The MLP and GCN updates are small matrix products that lose more to a second thread's
-    # synchronisation than they gain: on one thread State+MLP trains 1.46x, Tracklets+MLP 1.25x
+    # synchronisation than they gain: on one thread State+MLP trained 1.46x, Tracklets+MLP 1.25x
     # and Tracklets+GCN 1.05x faster, the CNNs 0.73x (docs/benchmarks.md, 2026-12-24).
-    return available_cores() if args.arch == "cnn" else 1
+    return max(1, update_cores(args) // 2) if args.arch == "cnn" else 1
 
 
 def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: str) -> dict:
@@ -292,6 +296,7 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
             args.arch, venv, args.ppo, args.seed, str(run_dir / "tb"), device=args.device
         )
     model.baselines_config = to_dict(args)
+    model.update_concurrently = update_cores(args) >= 2
 
     callback = ProtocolCallback(args, eval_env, run_dir, normalizer, state)
     total = args.total_timesteps()
@@ -379,7 +384,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--threads",
         type=int,
         default=d.threads,
-        help="torch threads for updates (0: every core for the CNN, one for MLP and GCN)",
+        help="cores a PPO update may use (0: every core)",
     )
     p.add_argument(
         "--env-workers",

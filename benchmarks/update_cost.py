@@ -35,12 +35,14 @@ from baselines.allocator import keep_freed_memory
 from baselines.config import PAIRS, TrainArgs
 from baselines.envs import make_task_vec_env
 from baselines.policies import make_model
-from baselines.train import update_threads
+from baselines.train import update_cores, update_threads
 
 TABLE_AGENT_STEPS = 6 * 3 * 1_000_000  # one row of the full Table I: 6 columns x 3 seeds x 1M
 
 
-def update_seconds(repr_: str, arch: str, agents: int, repeats: int) -> tuple[list[float], int]:
+def update_seconds(
+    repr_: str, arch: str, agents: int, repeats: int, concurrently: bool = True
+) -> tuple[list[float], int]:
     """Seconds of each of ``repeats`` updates over one collected rollout of ``repr_ + arch``, and
     the floating-point operations of one more update."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -55,6 +57,7 @@ def update_seconds(repr_: str, arch: str, agents: int, repeats: int) -> tuple[li
             gamma=args.ppo.gamma,
         )
         model = make_model(arch, venv, args.ppo, 0, device="cpu")
+        model.update_concurrently = concurrently  # its two halves at once, as baselines.train
         rollout = args.ppo.num_arenas * agents * args.ppo.n_steps
         model._setup_learn(rollout, None)
         model.set_logger(configure_logger(0, None, "", False))
@@ -96,7 +99,8 @@ def main() -> None:
         "--threads",
         type=int,
         default=0,
-        help="torch threads (0: as baselines.train, every core for the CNN, one for the others)",
+        help="update cores (0: as baselines.train, every core; per half, half of them for the "
+        "CNN, one for the others)",
     )
     parser.add_argument(
         "--baselines",
@@ -115,21 +119,25 @@ def main() -> None:
         f"navigation N={ns.agents}, median of {ns.repeats}"
     )
     print(
-        "| baseline | torch threads | s per update | ms per 1,000 agent-steps | agent-steps/s "
-        "with a free rollout | h for 18M agent-steps (its Table I row) | GFLOP per 1,000 "
-        "agent-steps | plain matrix product GFLOP/s | ms per 1,000 agent-steps at that rate |"
+        "| baseline | torch threads per half | s per update | ms per 1,000 agent-steps "
+        "| agent-steps/s with a free rollout | h for 18M agent-steps (its Table I row) "
+        "| GFLOP per 1,000 agent-steps | plain matrix product GFLOP/s "
+        "| ms per 1,000 agent-steps at that rate |"
     )
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     total = 0.0
     for (repr_, arch), baseline in PAIRS.items():
         if baseline not in ns.baselines:
             continue
-        threads = update_threads(TrainArgs(arch=arch, repr=repr_, threads=ns.threads))
+        args = TrainArgs(arch=arch, repr=repr_, threads=ns.threads)
+        threads = update_threads(args)
         torch.set_num_threads(threads)
         if threads not in rates:
             rates[threads] = product_flops_per_second(max(ns.repeats, 3))
         rate = rates[threads]
-        times, flops = update_seconds(repr_, arch, ns.agents, ns.repeats)
+        times, flops = update_seconds(
+            repr_, arch, ns.agents, ns.repeats, concurrently=update_cores(args) >= 2
+        )
         seconds = statistics.median(times)
         per_step, flops_per_step = seconds / rollout, flops / rollout
         hours = per_step * TABLE_AGENT_STEPS / 3600

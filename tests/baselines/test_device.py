@@ -14,7 +14,7 @@ from baselines.checkpoints import load_model
 from baselines.config import available_cores, check_args
 from baselines.evaluate import evaluate
 from baselines.policies import resolve_device
-from baselines.train import UpdateThreads, main, run, update_threads
+from baselines.train import UpdateThreads, main, run, update_cores, update_threads
 
 
 def test_auto_resolves_to_the_cpu_where_torch_sees_no_gpu() -> None:
@@ -61,11 +61,13 @@ def test_updates_use_the_update_threads_and_rollouts_one() -> None:
 
 
 @pytest.mark.parametrize("arch", ["cnn", "mlp", "gcn"])
-def test_default_update_threads_are_every_core_for_the_cnn_and_one_otherwise(
+def test_an_update_has_every_core_and_each_half_half_of_them_for_the_cnn_one_otherwise(
     tmp_path: Path, arch: str
 ) -> None:
     repr_ = "pixels" if arch == "cnn" else "tracklets"
     default = tiny_args(tmp_path, repr=repr_, arch=arch)
     assert default.threads == 0
-    assert update_threads(default) == (available_cores() if arch == "cnn" else 1)
-    assert update_threads(dataclasses.replace(default, threads=3)) == 3
+    assert update_cores(default) == available_cores()
+    assert update_threads(default) == (max(1, available_cores() // 2) if arch == "cnn" else 1)
+    four = dataclasses.replace(default, threads=4)
+    assert update_cores(four) == 4 and update_threads(four) == (2 if arch == "cnn" else 1)
