@@ -170,6 +170,10 @@ class PPOConfig:
     representation alike. Before issue 14 it was 8 arenas x 100 steps: the same 2,400
     agent-steps per rollout at N = 3 and the same minibatches, in a quarter of the env and
     policy calls. The cpu tier in docs/results was made with 8 x 100.
+
+    The update is SB3's, computed in two halves per minibatch since 2026-12-25
+    (``baselines.ppo.SplitUpdatePPO``): the same update to float rounding, so the runs
+    committed before it (every tier's) repeat in distribution, not bit for bit.
     """
 
     num_arenas: int = 32

@@ -47,9 +47,8 @@ class MainJobArgs:
         seed: training seed.
         episodes: evaluation episodes for the trained-vs-random comparison.
         device: ``auto``, ``cpu`` or ``cuda``.
-        threads: torch threads for the PPO updates (0: one, the default of every GCN run,
-            ``baselines.train.update_threads``, for each of the update's two halves,
-            ``baselines.ppo.SplitUpdatePPO``; more change the run's last bits).
+        threads: the cores the PPO updates may use (``TrainArgs.threads``; 0: every core);
+            the GCN's update computes the same on any (``baselines.ppo.SplitUpdatePPO``).
         env_workers: processes that step the training arenas (``TrainArgs.env_workers``; 0:
             one per core; the command line's default); the scores do not depend on it.
     """
@@ -169,7 +168,7 @@ def main(argv: list[str] | None = None) -> int:
         "--threads",
         type=int,
         default=d.threads,
-        help="torch threads for updates (0: one, the default of every GCN run)",
+        help="cores the PPO updates may use (0: every core; the scores do not depend on it)",
     )
     p.add_argument(
         "--env-workers",

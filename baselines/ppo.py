@@ -8,8 +8,8 @@ before SB3's gradient clipping and optimiser step. The update is SB3's (``PPO.tr
 term: the advantages are normalised over the whole minibatch and each half's loss terms are
 sums divided by the whole minibatch's size, so the halves' gradients add up to the whole's; only
 the order of the float sums differs. The halves are fixed, so a run computes the same on any
-core count. On 2 cores Tracklets+GCN and Tracklets+MLP train about 1.2x faster with it
-(docs/benchmarks.md, 2026-12-25).
+core count. On 2 cores Tracklets+GCN trains about 1.2x faster with it, the other rows within
+the noise of short runs (docs/benchmarks.md, 2026-12-25).
 """
 
 from __future__ import annotations

@@ -6,10 +6,10 @@ Each measurement is a fresh process that trains with ``baselines.train.run`` (th
 rollouts, PPO updates, logging, checkpoints) for a fixed number of agent-steps and reports its
 training agent-steps/s (evaluation time excluded, as in ``results.json``) and its peak resident
 memory (its peak resident set, or the proportional set sizes of the process and its env
-workers together, sampled every 0.2 s, whichever is larger). Every ``ROOT`` (a
-checkout; default this one) is measured in turn, round-robin, so an A/B of a speed change shares
-the machine's phases. In the same run, two peers with the same rollout shape (8 copies, 100
-steps per rollout, 4 minibatches, 4 epochs):
+workers together, sampled once a second from the measuring process, whichever is larger).
+Every ``ROOT`` (a checkout; default this one) is measured in turn, round-robin, so an A/B of a
+speed change shares the machine's phases. In the same run, two peers with the same rollout
+shape (8 copies, 100 steps per rollout, 4 minibatches, 4 epochs):
 
 - SB3 + SuperSuit (``pettingzoo_env_to_vec_env_v1`` + ``concat_vec_envs_v1``), SB3's default
   ``MlpPolicy``, on mpe2 ``simple_spread_v4`` vectors (N = 3);
@@ -66,27 +66,6 @@ def tree_pss_mib(pid: int) -> float:
     return total_kib / 1024
 
 
-class TreeMemory:
-    """The peak of :func:`tree_pss_mib` of this process, sampled every 0.2 s while running
-    (a run's env workers are its descendants)."""
-
-    def __enter__(self) -> TreeMemory:
-        import threading
-
-        self.peak, self._stop = 0.0, threading.Event()
-        self._thread = threading.Thread(target=self._sample, daemon=True)
-        self._thread.start()
-        return self
-
-    def _sample(self) -> None:
-        while not self._stop.wait(0.2):
-            self.peak = max(self.peak, tree_pss_mib(os.getpid()))
-
-    def __exit__(self, *exc: object) -> None:
-        self._stop.set()
-        self._thread.join()
-
-
 def child_train(repr_: str, arch: str, agents: int, agent_steps: int, out: str) -> dict:
     """One ``baselines.train.run`` at a fixed budget (works on older checkouts too)."""
     from baselines.train import TrainArgs, run
@@ -106,9 +85,8 @@ def child_train(repr_: str, arch: str, agents: int, agent_steps: int, out: str) 
         # What the command line trains with (one env worker per core), where the field exists.
         **({"env_workers": 0} if "env_workers" in TrainArgs.__dataclass_fields__ else {}),
     )
-    with TreeMemory() as memory:
-        results = run(args)
-    return {"rate": results["agent_steps_per_s"], "rss_mib": max(peak_rss_mib(), memory.peak)}
+    results = run(args)
+    return {"rate": results["agent_steps_per_s"], "rss_mib": peak_rss_mib()}
 
 
 def child_peer(peer: str, agent_steps: int) -> dict:
@@ -137,18 +115,31 @@ def child_peer(peer: str, agent_steps: int) -> dict:
 
 
 def measure(root: str | None, job: list[str]) -> dict:
-    """Run ``job`` in a fresh process with ``root`` first on the path (None: this checkout)."""
+    """Run ``job`` in a fresh process with ``root`` first on the path (None: this checkout).
+
+    Its memory is sampled from here, once a second: a sampling thread in the measured process
+    would take the interpreter lock from the threads of its PPO update, and each sample costs
+    about 40 ms of a core (every 0.2 s it took a sixth of one from the update's two threads).
+    """
     env = dict(os.environ)
     if root is not None:
         env["PYTHONPATH"] = os.path.abspath(root)
-    out = subprocess.run(
+    with subprocess.Popen(
         [sys.executable, os.path.abspath(__file__), "--child", *job],
         env=env,
-        capture_output=True,
+        stdout=subprocess.PIPE,
         text=True,
-        check=True,
-    ).stdout
-    return json.loads(out.strip().splitlines()[-1])
+    ) as child:
+        peak = 0.0
+        while child.poll() is None:
+            peak = max(peak, tree_pss_mib(child.pid))
+            time.sleep(1.0)
+        out = child.stdout.read() if child.stdout else ""
+    if child.returncode:
+        raise subprocess.CalledProcessError(child.returncode, child.args)
+    result = json.loads(out.strip().splitlines()[-1])
+    result["rss_mib"] = max(result["rss_mib"], peak)
+    return result
 
 
 def main() -> None:
