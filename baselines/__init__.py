@@ -12,7 +12,7 @@ Modules: ``networks`` (GCN, tracklet MLP, small CNN, vector MLP as plain torch m
 vectors as a reference), ``envs`` (construction, and the
 generic PettingZoo path through SuperSuit), ``config`` (arguments and the shared PPO
 hyperparameters), ``policies``, ``ppo`` (SB3's PPO update, each minibatch split over two
-threads), ``evaluation`` (protocol and reward convention),
+threads, for the GCN networks), ``evaluation`` (protocol and reward convention),
 ``checkpoints``, ``results``, ``report``, ``paper`` (the paper's numbers), ``gif``.
 
 The names below load their module on first use, so that ``import baselines.config`` (plain data)

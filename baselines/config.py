@@ -171,8 +171,8 @@ class PPOConfig:
     agent-steps per rollout at N = 3 and the same minibatches, in a quarter of the env and
     policy calls. The cpu tier in docs/results was made with 8 x 100.
 
-    The update is SB3's, computed in two halves per minibatch since 2026-12-25
-    (``baselines.ppo.SplitUpdatePPO``): the same update to float rounding, so the runs
+    The GCN networks' update is SB3's, computed in two halves per minibatch since 2026-12-25
+    (``baselines.ppo.SplitUpdatePPO``): the same update to float rounding, so their runs
     committed before it (every tier's) repeat in distribution, not bit for bit.
     """
 
@@ -233,11 +233,11 @@ class TrainArgs:
         progress: show a progress bar.
         device: ``auto`` (a GPU where torch sees one, else the CPU), ``cpu`` or ``cuda``.
         threads: the cores a PPO update may use (0: every core this process may use);
-            rollouts always use one, since the env work is single-threaded. An SB3 update
-            computes each minibatch in two halves (``baselines.ppo.SplitUpdatePPO``), at once
-            on two threads when it has two cores or more, each half on half the cores for the
-            CNN and on one for the MLP and GCN networks, whichever trains faster
-            (``baselines.train.update_threads``). How a run is executed, not what it is:
+            rollouts always use one, since the env work is single-threaded. The CNN updates on
+            all of them, the MLP on one thread; the GCN networks' SB3 updates compute each
+            minibatch in two halves (``baselines.ppo.SplitUpdatePPO``), at once on two threads
+            when they have two cores or more, one torch thread each (whichever trains fastest;
+            ``baselines.train.update_threads``). How a run is executed, not what it is:
             neither this nor ``device`` is part of :meth:`identity`. The MLP and GCN runs
             compute the same, bit for bit, on any value; a CNN run's value changes the last
             bits of its float sums, and from there the run (equal in distribution, not bit for

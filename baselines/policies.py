@@ -202,8 +202,8 @@ def make_model(
 ) -> PPO:
     """A PPO model on ``venv`` with the shared hyperparameters, on ``device``.
 
-    Its update computes each minibatch in two halves on two threads (on the CPU;
-    :class:`baselines.ppo.SplitUpdatePPO`).
+    The GCN networks' updates compute each minibatch in two halves on two threads (on the
+    CPU; :class:`baselines.ppo.SplitUpdatePPO`); the others' are SB3's own.
     """
     policy, policy_kwargs = policy_spec(arch, ppo, venv.observation_space)
     rollout = venv.num_envs * ppo.n_steps
@@ -226,5 +226,7 @@ def make_model(
         device=resolve_device(device),
         verbose=0,
     )
-    model.update_parts = 2
+    # Split: Tracklets+GCN 1.29x, TypedGCN 1.25x faster training; MLP 1.04x, State+MLP 1.05x,
+    # CNN 1.01x, under the 5 % a fast path must save (docs/benchmarks.md, 2026-12-25).
+    model.update_parts = 2 if arch in ("gcn", "typed_gcn") else 1
     return model

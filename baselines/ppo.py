@@ -1,15 +1,16 @@
 """SB3's PPO with each minibatch's forward and backward split over two threads.
 
-A PPO update's minibatches are small for a CPU: the MLP and GCN networks run slower on two torch
-threads than on one, and the CNN gains little from its second (docs/benchmarks.md). So each
-minibatch is cut in two halves instead: one thread computes the loss and gradients of one half
+A PPO update's minibatches are small for a CPU: the GCN networks run slower on two torch threads
+than on one (docs/benchmarks.md), so their second core idled. So each minibatch is cut in two
+halves instead: one thread computes the loss and gradients of one half
 on the policy, another those of the other half on a copy of it, and the two gradients are added
 before SB3's gradient clipping and optimiser step. The update is SB3's (``PPO.train``) term for
 term: the advantages are normalised over the whole minibatch and each half's loss terms are
 sums divided by the whole minibatch's size, so the halves' gradients add up to the whole's; only
 the order of the float sums differs. The halves are fixed, so a run computes the same on any
-core count. On 2 cores Tracklets+GCN trains about 1.2x faster with it, the other rows within
-the noise of short runs (docs/benchmarks.md, 2026-12-25).
+core count. On 2 cores Tracklets+GCN trains 1.29x and Tracklets+TypedGCN 1.25x faster with
+it; the MLP and CNN rows gained under 5 % and keep SB3's update (docs/benchmarks.md,
+2026-12-25).
 """
 
 from __future__ import annotations

@@ -168,12 +168,13 @@ def update_cores(args: TrainArgs) -> int:
 
 
 def update_threads(args: TrainArgs) -> int:
-    """Torch threads for each half of an update's minibatch (``baselines.ppo``): half the
-    update's cores for the CNN, one for the MLP and GCN networks."""
+    """Torch threads of an update (of each half of a minibatch, for the GCN networks'
+    split update, ``baselines.ppo``): the update's cores for the CNN, one for the MLP and GCN
+    networks."""
     # The MLP and GCN updates are small matrix products that lose more to a second thread's
     # synchronisation than they gain: on one thread State+MLP trained 1.46x, Tracklets+MLP 1.25x
     # and Tracklets+GCN 1.05x faster, the CNNs 0.73x (docs/benchmarks.md, 2026-12-24).
-    return max(1, update_cores(args) // 2) if args.arch == "cnn" else 1
+    return update_cores(args) if args.arch == "cnn" else 1
 
 
 def write_results(run_dir: Path, args: TrainArgs, cb: ProtocolCallback, status: str) -> dict:

@@ -61,13 +61,13 @@ def test_updates_use_the_update_threads_and_rollouts_one() -> None:
 
 
 @pytest.mark.parametrize("arch", ["cnn", "mlp", "gcn"])
-def test_an_update_has_every_core_and_each_half_half_of_them_for_the_cnn_one_otherwise(
+def test_an_update_has_every_core_the_cnn_all_of_them_and_the_others_one_thread(
     tmp_path: Path, arch: str
 ) -> None:
     repr_ = "pixels" if arch == "cnn" else "tracklets"
     default = tiny_args(tmp_path, repr=repr_, arch=arch)
     assert default.threads == 0
     assert update_cores(default) == available_cores()
-    assert update_threads(default) == (max(1, available_cores() // 2) if arch == "cnn" else 1)
+    assert update_threads(default) == (available_cores() if arch == "cnn" else 1)
     four = dataclasses.replace(default, threads=4)
-    assert update_cores(four) == 4 and update_threads(four) == (2 if arch == "cnn" else 1)
+    assert update_cores(four) == 4 and update_threads(four) == (4 if arch == "cnn" else 1)

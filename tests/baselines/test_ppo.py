@@ -116,8 +116,9 @@ def test_the_split_update_repeats_bit_for_bit() -> None:
 
 @pytest.mark.parametrize("arch", ["gcn", "mlp"])
 def test_a_run_computes_the_same_on_one_core_as_on_two(tmp_path: Path, arch: str) -> None:
-    """One update core runs the halves one after the other, two run them at once: the same
-    run, bit for bit (the CNN's threads per half follow the cores, so not the CNN's)."""
+    """One update core runs the GCN's halves one after the other, two run them at once, and
+    the MLP updates on one thread either way: the same run, bit for bit (the CNN's threads
+    follow the cores, so not the CNN's)."""
     evaluations = {}
     for threads in (1, 2):
         args = tiny_args(tmp_path / str(threads), repr="tracklets", arch=arch, threads=threads)
@@ -129,11 +130,11 @@ def test_a_run_computes_the_same_on_one_core_as_on_two(tmp_path: Path, arch: str
     assert evaluations[1] == evaluations[2]
 
 
-def test_make_model_splits_every_network() -> None:
-    assert _model("gcn").update_parts == 2
-    assert _model("state").update_parts == 2
+def test_make_model_splits_the_gcn_networks_only() -> None:
+    assert _model("gcn").update_parts == _model("typed_gcn").update_parts == 2
+    assert _model("mlp").update_parts == _model("state").update_parts == 1
     pixels = PixelsVecEnv(vmpe.vector_env("cooperative_navigation_v1", 2, N=3))
-    assert make_model("cnn", pixels, TINY_PPO, 0, device="cpu").update_parts == 2
+    assert make_model("cnn", pixels, TINY_PPO, 0, device="cpu").update_parts == 1
 
 
 def test_checkpoints_keep_their_update(tmp_path: Path) -> None:
