@@ -9,6 +9,7 @@ import torch
 from gymnasium import spaces
 from stable_baselines3 import PPO
 from stable_baselines3.common.policies import MultiInputActorCriticPolicy
+from stable_baselines3.common.preprocessing import is_image_space
 from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 from stable_baselines3.common.vec_env import VecEnv
 
@@ -20,6 +21,7 @@ from baselines.extractors import (
     TypedGCNExtractor,
     VectorMLPExtractor,
 )
+from baselines.image_buffer import ChannelsLastRolloutBuffer
 from baselines.ppo import SplitUpdatePPO
 from baselines.representations import ACTOR_OBS, CRITIC_STATE, actor_observation_space
 
@@ -203,13 +205,19 @@ def make_model(
     """A PPO model on ``venv`` with the shared hyperparameters, on ``device``.
 
     The GCN networks' updates compute each minibatch in two halves on two threads (on the
-    CPU; :class:`baselines.ppo.SplitUpdatePPO`); the others' are SB3's own.
+    CPU; :class:`baselines.ppo.SplitUpdatePPO`); the others' are SB3's own. Image
+    observations are kept channels-last in the rollout buffer
+    (:class:`baselines.image_buffer.ChannelsLastRolloutBuffer`).
     """
     policy, policy_kwargs = policy_spec(arch, ppo, venv.observation_space)
     rollout = venv.num_envs * ppo.n_steps
+    # Channels-last images: None+CNN 1.07x-1.13x, Segmentation+CNN 1.08x faster training, the
+    # same run bit for bit (docs/benchmarks.md, 2026-12-25).
+    images = is_image_space(venv.observation_space)
     model = SplitUpdatePPO(
         policy,
         venv,
+        rollout_buffer_class=ChannelsLastRolloutBuffer if images else None,
         learning_rate=ppo.learning_rate,
         n_steps=ppo.n_steps,
         batch_size=max(1, rollout // ppo.minibatches),
