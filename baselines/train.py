@@ -167,6 +167,12 @@ def update_cores(args: TrainArgs) -> int:
     return args.threads or available_cores()
 
 
+def halves_at_once(args: TrainArgs) -> bool:
+    """Whether a GCN network's split update (``baselines.ppo``) runs its two halves at once:
+    when the update has two cores or more."""
+    return update_cores(args) >= 2
+
+
 def update_threads(args: TrainArgs) -> int:
     """Torch threads of an update (of each half of a minibatch, for the GCN networks'
     split update, ``baselines.ppo``): the update's cores for the CNN, one for the MLP and GCN
@@ -297,7 +303,7 @@ def run(args: TrainArgs, resume: bool = False) -> dict[str, Any]:
             args.arch, venv, args.ppo, args.seed, str(run_dir / "tb"), device=args.device
         )
     model.baselines_config = to_dict(args)
-    model.update_concurrently = update_cores(args) >= 2
+    model.update_concurrently = halves_at_once(args)
 
     callback = ProtocolCallback(args, eval_env, run_dir, normalizer, state)
     total = args.total_timesteps()

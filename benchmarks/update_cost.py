@@ -35,7 +35,7 @@ from baselines.allocator import keep_freed_memory
 from baselines.config import PAIRS, TrainArgs
 from baselines.envs import make_task_vec_env
 from baselines.policies import make_model
-from baselines.train import update_cores, update_threads
+from baselines.train import halves_at_once, update_threads
 
 TABLE_AGENT_STEPS = 6 * 3 * 1_000_000  # one row of the full Table I: 6 columns x 3 seeds x 1M
 
@@ -68,6 +68,9 @@ def update_seconds(
             start = time.perf_counter()
             model.train()
             times.append(time.perf_counter() - start)
+        # Torch's flop counter sees only its own thread: count with the halves in turn (the
+        # same operations, and the same bits).
+        model.update_concurrently = False
         counter = FlopCounterMode(display=False)
         with counter:
             model.train()
@@ -99,8 +102,8 @@ def main() -> None:
         "--threads",
         type=int,
         default=0,
-        help="update cores (0: as baselines.train, every core; per half, half of them for the "
-        "CNN, one for the others)",
+        help="update cores (0: as baselines.train, every core; torch threads: every core for the "
+        "CNN, one per half for the GCN networks, one for the MLP)",
     )
     parser.add_argument(
         "--baselines",
@@ -119,7 +122,8 @@ def main() -> None:
         f"navigation N={ns.agents}, median of {ns.repeats}"
     )
     print(
-        "| baseline | torch threads per half | s per update | ms per 1,000 agent-steps "
+        "| baseline | torch threads (per half for the GCN) | s per update "
+        "| ms per 1,000 agent-steps "
         "| agent-steps/s with a free rollout | h for 18M agent-steps (its Table I row) "
         "| GFLOP per 1,000 agent-steps | plain matrix product GFLOP/s "
         "| ms per 1,000 agent-steps at that rate |"
@@ -136,7 +140,7 @@ def main() -> None:
             rates[threads] = product_flops_per_second(max(ns.repeats, 3))
         rate = rates[threads]
         times, flops = update_seconds(
-            repr_, arch, ns.agents, ns.repeats, concurrently=update_cores(args) >= 2
+            repr_, arch, ns.agents, ns.repeats, concurrently=halves_at_once(args)
         )
         seconds = statistics.median(times)
         per_step, flops_per_step = seconds / rollout, flops / rollout
