@@ -367,7 +367,7 @@ def make_pettingzoo_vec_env(
         env = MarkTruncation(env)
     vec = pettingzoo_env_to_vec_env_v1(env)
     concat = concat_vec_envs_v1(vec, num_envs, num_cpus=0, base_class="gymnasium")
-    venv = SeededSuperSuitVecEnv(concat, num_envs)
+    venv = SeededSuperSuitVecEnv(concat)
     if seed is not None:
         venv.seed(seed)
     return venv
@@ -378,13 +378,10 @@ class SeededSuperSuitVecEnv(SB3VecEnvWrapper):
 
     SuperSuit's own adapter forwards ``seed()`` to its concatenated env, which has none (and
     SB3 calls it when a model is seeded). Copy ``i`` of the env is reset with ``seed + i``.
-    ``num_arenas`` (the copies) and ``num_agents`` tell the layout of the slots, as vmpe's
-    VecEnvs do (``baselines.rollouts``).
     """
 
-    def __init__(self, venv: Any, copies: int) -> None:
+    def __init__(self, venv: Any) -> None:
         super().__init__(venv)
-        self.num_arenas, self.num_agents = copies, self.num_envs // copies
         self._next_seed: int | None = None
 
     def seed(self, seed: int | None = None) -> list[int | None]:

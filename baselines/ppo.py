@@ -18,19 +18,21 @@ from __future__ import annotations
 import copy
 import functools
 from concurrent.futures import ThreadPoolExecutor
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 import torch
 from gymnasium import spaces
 from stable_baselines3 import PPO
-from stable_baselines3.common.buffers import RolloutBuffer, RolloutBufferSamples
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.buffers import RolloutBufferSamples
 from stable_baselines3.common.policies import ActorCriticPolicy
 from stable_baselines3.common.utils import explained_variance
-from stable_baselines3.common.vec_env import VecEnv
 
-from baselines.rollouts import collect_in_halves, halves_apply, take_rows
+
+def _rows(observations: Any, rows: slice) -> Any:
+    if isinstance(observations, dict):
+        return {key: value[rows] for key, value in observations.items()}
+    return observations[rows]
 
 
 class SplitUpdatePPO(PPO):
@@ -40,9 +42,6 @@ class SplitUpdatePPO(PPO):
 
     Supports what ``baselines.config.PPOConfig`` uses: no value clipping (``clip_range_vf``)
     and no KL early stop (``target_kl``); other settings fall back to SB3's update.
-
-    Its rollouts are SB3's with the policy acting for two halves of the arenas in turn, the
-    env workers of one half stepping while it acts for the other (``baselines.rollouts``).
     """
 
     update_parts: int = 1
@@ -63,19 +62,6 @@ class SplitUpdatePPO(PPO):
             and isinstance(self.action_space, spaces.Discrete)
             and self.device.type == "cpu"
         )
-
-    def collect_rollouts(
-        self,
-        env: VecEnv,
-        callback: BaseCallback,
-        rollout_buffer: RolloutBuffer,
-        n_rollout_steps: int,
-    ) -> bool:
-        """SB3's rollout, the policy acting for two halves of the arenas in turn where it can
-        (``baselines.rollouts``)."""
-        if not halves_apply(self, env):
-            return super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps)
-        return collect_in_halves(self, env, callback, rollout_buffer, n_rollout_steps)
 
     def train(self) -> None:
         """One PPO update over the rollout buffer (SB3's, in two halves per minibatch)."""
@@ -144,7 +130,7 @@ class SplitUpdatePPO(PPO):
         """Back-propagate one half's share of the minibatch loss; return its sums of the policy,
         value and entropy losses, clipped ratios and KL terms (for the logs)."""
         actions = batch.actions[rows].long().flatten()
-        observations = take_rows(batch.observations, rows)
+        observations = _rows(batch.observations, rows)
         values, log_prob, entropy = policy.evaluate_actions(observations, actions)
         size = len(batch.advantages)
         log_ratio = log_prob - batch.old_log_prob[rows]

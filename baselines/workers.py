@@ -130,7 +130,6 @@ class ShardedVecEnv(VecEnv):
             ctx = mp.get_context("spawn")
         self._remotes: list[Connection] = []
         self._processes: list[Any] = []
-        self._received: dict[int, Any] = {}  # step answers read ahead of step_wait
         self.closed = False
         for arenas in self.arenas:
             remote, work_remote = ctx.Pipe()
@@ -198,41 +197,14 @@ class ShardedVecEnv(VecEnv):
             remote.send(("step", part))
 
     def step_wait(self) -> tuple[Any, np.ndarray, np.ndarray, list[dict[str, Any]]]:
-        waiting = [s for s in range(len(self._remotes)) if s not in self._received]
-        answers = dict(zip(waiting, self._gather(waiting), strict=True))
-        answers |= self._received
-        self._received = {}
-        obs, rewards, dones, infos = zip(*(answers[s] for s in sorted(answers)), strict=True)
+        answers = self._gather(range(len(self._remotes)))
+        obs, rewards, dones, infos = zip(*answers, strict=True)
         return (
             _concat(obs),
             np.concatenate(rewards),
             np.concatenate(dones),
             [info for part in infos for info in part],
         )
-
-    # ----------------------------------------------- one block of shards ahead of the others
-    def shard_bounds(self) -> list[int]:
-        """The slots where each shard but the first begins (the slots keep the arenas' order)."""
-        return list(self._bounds)
-
-    def step_async_shards(self, shards: range, actions: np.ndarray) -> None:
-        """Send a step to the shards ``shards`` (a range of shard indices) only, with
-        ``actions`` for their slots; :meth:`step_wait` or :meth:`receive_shards` reads the
-        answers. A rollout steps one block of shards so while the policy acts for another
-        (``baselines.rollouts``)."""
-        bounds = [b - self.num_agents * self.offsets[shards.start] for b in self._bounds]
-        parts = np.split(np.asarray(actions), bounds[shards.start : shards.stop - 1])
-        for s, part in zip(shards, parts, strict=True):
-            self._remotes[s].send(("step", part))
-
-    def receive_shards(self, shards: range, keep: bool = True) -> Any:
-        """Read the step answers of the shards ``shards`` now and return their observations;
-        the next :meth:`step_wait` returns the whole step, these answers included (dropped
-        instead with ``keep=False``)."""
-        answers = self._gather(shards)
-        if keep:
-            self._received |= dict(zip(shards, answers, strict=True))
-        return _concat([answer[0] for answer in answers])
 
     def close(self) -> None:
         if self.closed:
