@@ -240,8 +240,13 @@ RATES = Path(__file__).resolve().parents[1] / "docs" / "training_rates.json"
 --json`` measured them (the repository's copy; absent from an installed wheel)."""
 
 
-def estimate_hours(runs: list[TrainArgs], rates: dict[str, float]) -> list[float]:
-    """Each run's estimated wall time in hours when it runs alone, from the measured rates.
+def estimate_hours(runs: list[TrainArgs], rates: dict[str, float], jobs: int = 1) -> list[float]:
+    """Each run's estimated wall time in hours, from the measured training rates: alone, or
+    (``jobs`` > 1) beside ``jobs - 1`` others as ``reproduce --jobs`` runs them, each on its
+    share of the cores. Then a run gets ``1 / jobs`` of the rate measured with ``jobs`` runs at
+    once (``"REPR+ARCH N=n jobs=J"``: ``benchmarks/training.py --jobs J``, their rates summed);
+    where that was not measured, no gain over one run at a time is assumed (``jobs`` times its
+    time alone).
 
     Evaluation is counted at the training rate (it has no updates, so this overestimates).
     A run whose representation and team size were not measured is ``nan``.
@@ -250,7 +255,14 @@ def estimate_hours(runs: list[TrainArgs], rates: dict[str, float]) -> list[float
     for args in runs:
         # The measured rates are vmpe's; GFootball's are not measured yet (nan).
         key = f"{args.repr}+{args.arch} N={args.agents}"
-        rate = None if is_football(args.task) else rates.get(key)
+        alone = None if is_football(args.task) else rates.get(key)
+        shared = None if is_football(args.task) else rates.get(f"{key} jobs={jobs}")
+        if jobs > 1 and shared:
+            rate: float | None = shared / jobs  # a run's share of the summed rate
+        elif alone is not None:
+            rate = alone / jobs  # one run at a time's (no gain assumed beside others)
+        else:
+            rate = None
         # Every evaluation plays each episode twice (sampled and most likely actions), or once.
         passes = 2 if args.eval_deterministic else 1
         steps = args.total_timesteps() + passes * args.evaluations * args.eval_episodes * (
@@ -281,55 +293,70 @@ def checkpointed_steps(args: TrainArgs) -> int:
     return 0 if folder is None else int(load_state(folder).get("num_timesteps", 0))
 
 
+def hours_left(
+    runs: list[TrainArgs], done: list[dict[str, Any] | None], rates: dict[str, float], jobs: int
+) -> list[float]:
+    """Each run's estimated wall time in hours with ``jobs`` runs at once (:func:`estimate_hours`;
+    where no rate was measured, from its baseline's finished records), an interrupted run's only
+    for what is left after its newest checkpoint."""
+    hours = [
+        from_records(args, done) if np.isnan(h) else h
+        for args, h in zip(runs, estimate_hours(runs, rates, jobs), strict=True)
+    ]
+    return [
+        h * (1 - (0 if record is not None else checkpointed_steps(args)) / args.total_timesteps())
+        for args, h, record in zip(runs, hours, done, strict=True)
+    ]
+
+
 def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float:
-    """Print every run of ``tier`` with its estimated wall time, or its record's where it has
-    finished in ``out``; an interrupted run counts only what is left after its newest
-    checkpoint. Return the estimate of the runs still to train, in hours."""
+    """Print every run of ``tier`` with its estimated wall time with ``jobs`` runs at once, or
+    its record's where it has finished in ``out``; an interrupted run counts only what is left
+    after its newest checkpoint. Return the estimated wall time of the runs still to train, in
+    hours."""
     runs = plan(tier, out)
     rates = json.loads(RATES.read_text())["rates"] if RATES.exists() else {}
-    hours = estimate_hours(runs, rates)
     done = [finished(args) for args in runs]
-    hours = [
-        from_records(args, done) if np.isnan(h) else h for args, h in zip(runs, hours, strict=True)
-    ]
-    resumed = [
-        0 if d is not None else checkpointed_steps(a) for a, d in zip(runs, done, strict=True)
-    ]
-    hours = [
-        h * (1 - steps / a.total_timesteps())
-        for a, h, steps in zip(runs, hours, resumed, strict=True)
-    ]
+    hours = hours_left(runs, done, rates, jobs)
     todo = sum(d is None for d in done)
     print(
         f"{tier.name} tier: {len(runs)} runs, {len(runs) - todo} finished in {out}, {todo} to "
         f"train, {jobs} at a time (rates: {RATES})",
         file=log,
     )
-    for args, h, record, steps in zip(runs, hours, done, resumed, strict=True):
+    for args, h, record in zip(runs, hours, done, strict=True):
         name = Path(args.out).name
         if record is not None:
             cost = f"finished ({record['wall_time_s'] / 60:.0f} min)"
         else:
+            steps = checkpointed_steps(args)
             cost = "no measured rate, no finished run" if np.isnan(h) else f"~{h * 60:.0f} min"
             cost += f" (resumes from its checkpoint at {steps:,})" if steps else ""
         print(f"  {name}: {args.total_timesteps():,} agent-steps, {cost}", file=log)
     if todo == 0:
         print(f"nothing left to train: all {_runs(len(runs))} are finished", file=log)
         return 0.0
-    left = np.array([h for h, record in zip(hours, done, strict=True) if record is None])
-    serial = float(np.nansum(left))
-    missing = int(np.isnan(left).sum())
-    # Parallel runs share the cores: at best they gain min(jobs, cores, runs left) over one at
-    # a time (one run left cannot be split between jobs).
-    shared = serial / min(jobs, available_cores(), todo)
+
+    def to_train(hours: list[float]) -> list[float]:
+        return [h for h, record in zip(hours, done, strict=True) if record is None]
+
+    # jobs runs at once: their summed time over the jobs (one run left cannot be split).
+    total = float(np.nansum(to_train(hours))) / min(jobs, todo)
+    missing = int(np.isnan(to_train(hours)).sum())
+    how = "one run at a time"
+    if jobs > 1:
+        serial = float(np.nansum(to_train(hours_left(runs, done, rates, 1))))
+        how = (
+            f"with --jobs {jobs}, each run on its share of the cores (at the rates measured "
+            f"with {jobs} runs at once); {serial:.1f} h one run at a time"
+        )
     print(
-        f"estimated wall time of the {_runs(todo)} to train: {serial:.1f} h one run at a time; "
-        f"with --jobs {jobs}, about {shared:.1f} h if the runs share the cores perfectly "
+        f"estimated wall time of the {_runs(todo)} to train: {total:.1f} h {how} "
         f"(evaluation is counted at the training rate: an overestimate)"
         + (f" ({_runs(missing)} without a measured rate left out)" if missing else ""),
         file=log,
     )
-    return serial
+    return total
 
 
 def _runs(count: int) -> str:

@@ -16,6 +16,12 @@ shape (8 copies, 100 steps per rollout, 4 minibatches, 4 epochs):
 - SB3's default ``CnnPolicy`` (NatureCNN) on vmpe's images (``vmpe.vector_env``, navigation).
 
 Prints medians over ``--repeats`` and the ratios against the first root and the peers.
+
+``--jobs J`` measures what ``baselines.reproduce --jobs J`` runs: each measurement trains J runs
+at once (seeds 0 to J - 1), each on the share of the cores that ``reproduce`` gives a run
+(``cores // J`` update threads and env workers), and reports their training agent-steps/s
+summed, with the peak memory of all of them together. ``--json`` stores those rates under
+``"REPR+ARCH N=n jobs=J"`` keys, which ``--plan`` reads for ``--jobs J``.
 """
 
 from __future__ import annotations
@@ -66,24 +72,32 @@ def tree_pss_mib(pid: int) -> float:
     return total_kib / 1024
 
 
-def child_train(repr_: str, arch: str, agents: int, agent_steps: int, out: str) -> dict:
-    """One ``baselines.train.run`` at a fixed budget (works on older checkouts too)."""
+def child_train(
+    repr_: str, arch: str, agents: int, agent_steps: int, out: str, seed: int = 0, cores: int = 0
+) -> dict:
+    """One ``baselines.train.run`` at a fixed budget (works on older checkouts too); ``cores``
+    > 0 gives it that many update threads and env workers, as ``reproduce`` gives each of its
+    parallel runs (0: the command line's defaults)."""
     from baselines.train import TrainArgs, run
 
+    fields = TrainArgs.__dataclass_fields__
+    if cores:
+        share = {"threads": cores, "env_workers": cores}
+    else:  # what the command line trains with (one env worker per core), where the field exists
+        share = {"env_workers": 0} if "env_workers" in fields else {}
     args = TrainArgs(
         task="navigation",
         agents=agents,
         repr=repr_,
         arch=arch,
         timesteps=agent_steps,
-        seed=0,
+        seed=seed,
         out=out,
         evaluations=1,
         eval_episodes=1,
         checkpoints=1,
         progress=False,
-        # What the command line trains with (one env worker per core), where the field exists.
-        **({"env_workers": 0} if "env_workers" in TrainArgs.__dataclass_fields__ else {}),
+        **{key: value for key, value in share.items() if key in fields},
     )
     results = run(args)
     return {"rate": results["agent_steps_per_s"], "rss_mib": peak_rss_mib()}
@@ -114,32 +128,36 @@ def child_peer(peer: str, agent_steps: int) -> dict:
     return {"rate": round(rate, 1), "rss_mib": peak_rss_mib()}
 
 
-def measure(root: str | None, job: list[str]) -> dict:
-    """Run ``job`` in a fresh process with ``root`` first on the path (None: this checkout).
+def measure(root: str | None, job: list[str], copies: int = 1) -> dict:
+    """Run ``job`` in ``copies`` fresh processes at once (the i-th with ``i`` appended to its
+    arguments) with ``root`` first on the path (None: this checkout); their rates summed, and
+    the peak of their memory together.
 
-    Its memory is sampled from here, once a second: a sampling thread in the measured process
+    The memory is sampled from here, once a second: a sampling thread in the measured process
     would take the interpreter lock from the threads of its PPO update, and each sample costs
     about 40 ms of a core (every 0.2 s it took a sixth of one from the update's two threads).
     """
     env = dict(os.environ)
     if root is not None:
         env["PYTHONPATH"] = os.path.abspath(root)
-    with subprocess.Popen(
-        [sys.executable, os.path.abspath(__file__), "--child", *job],
-        env=env,
-        stdout=subprocess.PIPE,
-        text=True,
-    ) as child:
-        peak = 0.0
-        while child.poll() is None:
-            peak = max(peak, tree_pss_mib(child.pid))
-            time.sleep(1.0)
+    command = [sys.executable, os.path.abspath(__file__), "--child", *job]
+    extra = [[str(i)] if copies > 1 else [] for i in range(copies)]
+    children = [
+        subprocess.Popen([*command, *e], env=env, stdout=subprocess.PIPE, text=True) for e in extra
+    ]
+    peak = 0.0
+    while any(child.poll() is None for child in children):
+        peak = max(peak, sum(tree_pss_mib(child.pid) for child in children))
+        time.sleep(1.0)
+    results = []
+    for child in children:
         out = child.stdout.read() if child.stdout else ""
-    if child.returncode:
-        raise subprocess.CalledProcessError(child.returncode, child.args)
-    result = json.loads(out.strip().splitlines()[-1])
-    result["rss_mib"] = max(result["rss_mib"], peak)
-    return result
+        child.wait()
+        if child.returncode:
+            raise subprocess.CalledProcessError(child.returncode, child.args)
+        results.append(json.loads(out.strip().splitlines()[-1]))
+    rss = max(sum(r["rss_mib"] for r in results), peak)
+    return {"rate": sum(r["rate"] for r in results), "rss_mib": rss}
 
 
 def main() -> None:
@@ -151,6 +169,13 @@ def main() -> None:
     pairs = [f"{r}+{a}" for r, a in PAIRS]
     parser.add_argument("--reprs", nargs="+", choices=pairs, default=pairs, metavar="REPR+ARCH")
     parser.add_argument("--no-peers", action="store_true")
+    parser.add_argument(
+        "--jobs",
+        type=int,
+        default=1,
+        help="runs trained at once per measurement, each on its share of the cores, as "
+        "baselines.reproduce --jobs runs them; their rates are summed (default 1)",
+    )
     parser.add_argument(
         "--json",
         default=None,
@@ -167,23 +192,32 @@ def main() -> None:
             import tempfile
 
             repr_, arch = kind.split("+")
+            agents, agent_steps, cores, *seed = (int(x) for x in rest)
             with tempfile.TemporaryDirectory() as tmp:
-                result = child_train(repr_, arch, int(rest[0]), int(rest[1]), f"{tmp}/run")
+                result = child_train(
+                    repr_, arch, agents, agent_steps, f"{tmp}/run", *seed[:1], cores=cores
+                )
         print(json.dumps(result))
         return
 
+    if args.jobs < 1:
+        parser.error(f"--jobs must be >= 1, got {args.jobs}")
     roots: list[str | None] = list(args.roots) or [None]
+    # reproduce's share of the cores for each of its --jobs runs (0: the command line's own)
+    cores = max(1, len(os.sched_getaffinity(0)) // args.jobs) if args.jobs > 1 else 0
+    suffix = f" jobs={args.jobs}" if args.jobs > 1 else ""
     jobs: list[tuple[str, list[str]]] = []
     for agents in args.agents:
         for pair in args.reprs:
-            jobs.append((f"{pair} N={agents}", [pair, str(agents), str(args.agent_steps)]))
+            job = [pair, str(agents), str(args.agent_steps), str(cores)]
+            jobs.append((f"{pair} N={agents}{suffix}", job))
     peers = [] if args.no_peers else [(p, ["peer", p, str(args.agent_steps)]) for p in PEERS]
     rates: dict[tuple[str, str], list[float]] = {}
     memory: dict[tuple[str, str], float] = {}
     for _ in range(args.repeats):
         for label, job in jobs:
             for root in roots:
-                r = measure(root, job)
+                r = measure(root, job, args.jobs)
                 rates.setdefault((label, str(root)), []).append(r["rate"])
                 memory[(label, str(root))] = max(memory.get((label, str(root)), 0.0), r["rss_mib"])
         for label, job in peers:
@@ -192,7 +226,8 @@ def main() -> None:
             memory[(label, "peer")] = max(memory.get((label, "peer"), 0.0), r["rss_mib"])
 
     median = {key: statistics.median(v) for key, v in rates.items()}
-    print(f"# training agent-steps/s, medians of {args.repeats} fresh processes, ")
+    together = f", {args.jobs} runs at once, summed" if args.jobs > 1 else ""
+    print(f"# training agent-steps/s, medians of {args.repeats} fresh processes{together}, ")
     print(f"# {args.agent_steps:,} agent-steps each, navigation, {time.strftime('%Y-%m-%d')}")
     names = [str(r) if r is not None else "this checkout" for r in roots]
     print("| run | " + " | ".join(names) + " | peak RSS (MiB) |")
@@ -208,7 +243,9 @@ def main() -> None:
         rss = max(memory[(label, str(r))] for r in roots)
         pair = label.split(" ")[0]
         name = PAIRS.get(tuple(pair.split("+")), pair)  # type: ignore[arg-type]
-        print(f"| {name} {label.split(' ')[1]} | " + " | ".join(cells) + f" | {rss:.0f} |")
+        print(
+            f"| {name} {' '.join(label.split(' ')[1:])} | " + " | ".join(cells) + f" | {rss:.0f} |"
+        )
     for label, _ in peers:
         print(f"| peer {label} | {median[(label, 'peer')]:,.0f} | {memory[(label, 'peer')]:.0f} |")
     if args.json:
@@ -225,7 +262,7 @@ def main() -> None:
             }
         )
         path.write_text(json.dumps(record, indent=2, sort_keys=True) + "\n")
-    if peers and 3 in args.agents:
+    if peers and 3 in args.agents and args.jobs == 1:
         last = str(roots[-1])
         for ours, peer in (
             ("tracklets+gcn N=3", "sb3-mlp-mpe2"),

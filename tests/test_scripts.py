@@ -142,16 +142,37 @@ def test_training_benchmark_prints_its_table() -> None:
     assert float(rows[0][1].replace(",", "")) > 0 and float(rows[0][2]) > 0  # rate, RSS
 
 
-def test_training_benchmark_names_the_allowed_runs_on_a_bad_one() -> None:
+def test_training_benchmark_with_jobs_sums_the_runs_trained_at_once() -> None:
+    """``--jobs 2`` measures what ``reproduce --jobs 2`` runs: two runs at once."""
+    out = run_script(
+        "benchmarks/training.py",
+        *("--repeats", "1", "--agent-steps", "600", "--reprs", "state+mlp"),
+        *("--no-peers", "--jobs", "2"),
+    )
+    rows = table_rows(out)
+    assert [r[0] for r in rows] == ["State+MLP N=3 jobs=2"] and "2 runs at once, summed" in out
+    assert float(rows[0][1].replace(",", "")) > 0 and float(rows[0][2]) > 0  # rate, RSS
+
+
+@pytest.mark.parametrize(
+    ("argv", "says"),
+    [
+        (["--reprs", "pixels"], ["invalid choice: 'pixels'", "'pixels+cnn'"]),
+        (["--jobs", "0"], ["--jobs must be >= 1, got 0"]),
+    ],
+)
+def test_training_benchmark_says_what_is_allowed_on_a_bad_option(
+    argv: list[str], says: list[str]
+) -> None:
     bad = subprocess.run(
-        [sys.executable, str(ROOT / "benchmarks/training.py"), "--reprs", "pixels"],
+        [sys.executable, str(ROOT / "benchmarks/training.py"), *argv],
         capture_output=True,
         text=True,
         timeout=60,
         cwd=ROOT,
     )
     assert bad.returncode == 2
-    assert "invalid choice: 'pixels'" in bad.stderr and "'pixels+cnn'" in bad.stderr
+    assert all(text in bad.stderr for text in says), bad.stderr
 
 
 def test_gcn_update_benchmark_prints_both_comparisons() -> None:

@@ -103,3 +103,32 @@ def test_the_report_names_a_cell_s_own_ppo_values(
     reproduce(tier, Path("out"), jobs=1, log=io.StringIO(), report_only=True)
     report = Path("out", "results.md").read_text()
     assert "; navigation N=3: learning_rate=0.0003 (every representation alike)" in report
+
+
+def test_the_plan_with_jobs_uses_the_rates_measured_with_that_many_runs_at_once() -> None:
+    from baselines.config import TrainArgs
+    from baselines.reproduce import estimate_hours
+
+    runs = [TrainArgs(repr="state", arch="mlp", agents=3, timesteps=360_000, evaluations=0)]
+    alone = {"state+mlp N=3": 100.0}
+    assert estimate_hours(runs, alone) == [1.0]
+    # Two runs at once trained 150 agent-steps/s together: each run gets 75.
+    both = {**alone, "state+mlp N=3 jobs=2": 150.0}
+    assert estimate_hours(runs, both, jobs=2) == pytest.approx([100 / 75])
+    # Not measured with two at once: no gain assumed, each run twice as long beside another.
+    assert estimate_hours(runs, alone, jobs=2) == [2.0]
+    assert estimate_hours(runs, {}, jobs=2)[0] != estimate_hours(runs, {}, jobs=2)[0]  # nan
+
+
+def test_the_plan_prints_the_wall_time_with_jobs_beside_one_run_at_a_time(tmp_path: Path) -> None:
+    from baselines.tiers import TIERS
+
+    log = io.StringIO()
+    one = print_plan(TIERS["paper"], tmp_path, jobs=1, log=log)
+    log = io.StringIO()
+    two = print_plan(TIERS["paper"], tmp_path, jobs=2, log=log)
+    last = log.getvalue().splitlines()[-1]
+    assert f"{two:.1f} h with --jobs 2" in last and f"{one:.1f} h one run at a time" in last
+    # The committed rates (docs/training_rates.json) have every row measured two at once, and
+    # two 1-core runs at once train more in all than one run on both cores.
+    assert "left out" not in last and two < one
