@@ -346,9 +346,20 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
     how = "one run at a time"
     if jobs > 1:
         serial = float(np.nansum(to_train(hours_left(runs, done, rates, 1))))
+        unmeasured = sum(
+            f"{a.repr}+{a.arch} N={a.agents} jobs={jobs}" not in rates
+            for a, record in zip(runs, done, strict=True)
+            if record is None and not is_football(a.task)
+        )
+        measured = (
+            f"at the rates measured with {jobs} runs at once"
+            if not unmeasured
+            else f"{_runs(unmeasured)} with no rate measured with {jobs} at once: no gain "
+            f"over one run at a time assumed for them"
+        )
         how = (
-            f"with --jobs {jobs}, each run on its share of the cores (at the rates measured "
-            f"with {jobs} runs at once); {serial:.1f} h one run at a time"
+            f"with --jobs {jobs}, each run on its share of the cores ({measured}); "
+            f"{serial:.1f} h one run at a time"
         )
     print(
         f"estimated wall time of the {_runs(todo)} to train: {total:.1f} h {how} "

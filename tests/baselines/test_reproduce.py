@@ -132,3 +132,8 @@ def test_the_plan_prints_the_wall_time_with_jobs_beside_one_run_at_a_time(tmp_pa
     # The committed rates (docs/training_rates.json) have every row measured two at once, and
     # two 1-core runs at once train more in all than one run on both cores.
     assert "left out" not in last and two < one
+    assert "at the rates measured with 2 runs at once" in last
+    # No rate measured with three at once: no gain assumed, and the plan says so.
+    log = io.StringIO()
+    assert print_plan(TIERS["paper"], tmp_path, jobs=3, log=log) == pytest.approx(one)
+    assert "171 runs with no rate measured with 3 at once" in log.getvalue().splitlines()[-1]
