@@ -240,6 +240,13 @@ RATES = Path(__file__).resolve().parents[1] / "docs" / "training_rates.json"
 --json`` measured them (the repository's copy; absent from an installed wheel)."""
 
 
+def rate_key(args: TrainArgs, jobs: int = 1) -> str:
+    """A run's key in ``docs/training_rates.json``: ``"REPR+ARCH N=n"``, with ``" jobs=J"`` for
+    the rate measured with J runs at once."""
+    key = f"{args.repr}+{args.arch} N={args.agents}"
+    return key if jobs == 1 else f"{key} jobs={jobs}"
+
+
 def estimate_hours(runs: list[TrainArgs], rates: dict[str, float], jobs: int = 1) -> list[float]:
     """Each run's estimated wall time in hours, from the measured training rates: alone, or
     (``jobs`` > 1) beside ``jobs - 1`` others as ``reproduce --jobs`` runs them, each on its
@@ -254,9 +261,8 @@ def estimate_hours(runs: list[TrainArgs], rates: dict[str, float], jobs: int = 1
     hours = []
     for args in runs:
         # The measured rates are vmpe's; GFootball's are not measured yet (nan).
-        key = f"{args.repr}+{args.arch} N={args.agents}"
-        alone = None if is_football(args.task) else rates.get(key)
-        shared = None if is_football(args.task) else rates.get(f"{key} jobs={jobs}")
+        alone = None if is_football(args.task) else rates.get(rate_key(args))
+        shared = None if is_football(args.task) else rates.get(rate_key(args, jobs))
         if jobs > 1 and shared:
             rate: float | None = shared / jobs  # a run's share of the summed rate
         elif alone is not None:
@@ -293,22 +299,6 @@ def checkpointed_steps(args: TrainArgs) -> int:
     return 0 if folder is None else int(load_state(folder).get("num_timesteps", 0))
 
 
-def hours_left(
-    runs: list[TrainArgs], done: list[dict[str, Any] | None], rates: dict[str, float], jobs: int
-) -> list[float]:
-    """Each run's estimated wall time in hours with ``jobs`` runs at once (:func:`estimate_hours`;
-    where no rate was measured, from its baseline's finished records), an interrupted run's only
-    for what is left after its newest checkpoint."""
-    hours = [
-        from_records(args, done) if np.isnan(h) else h
-        for args, h in zip(runs, estimate_hours(runs, rates, jobs), strict=True)
-    ]
-    return [
-        h * (1 - (0 if record is not None else checkpointed_steps(args)) / args.total_timesteps())
-        for args, h, record in zip(runs, hours, done, strict=True)
-    ]
-
-
 def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float:
     """Print every run of ``tier`` with its estimated wall time with ``jobs`` runs at once, or
     its record's where it has finished in ``out``; an interrupted run counts only what is left
@@ -317,19 +307,34 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
     runs = plan(tier, out)
     rates = json.loads(RATES.read_text())["rates"] if RATES.exists() else {}
     done = [finished(args) for args in runs]
-    hours = hours_left(runs, done, rates, jobs)
+    resumed = [
+        0 if d is not None else checkpointed_steps(a) for a, d in zip(runs, done, strict=True)
+    ]
+
+    def hours_with(at_once: int) -> list[float]:
+        """Each run's estimate with ``at_once`` runs at once (where no rate was measured, from
+        its baseline's finished records), an interrupted one's for what is left to train."""
+        hours = [
+            from_records(args, done) if np.isnan(h) else h
+            for args, h in zip(runs, estimate_hours(runs, rates, at_once), strict=True)
+        ]
+        return [
+            h * (1 - steps / a.total_timesteps())
+            for a, h, steps in zip(runs, hours, resumed, strict=True)
+        ]
+
+    hours = hours_with(jobs)
     todo = sum(d is None for d in done)
     print(
         f"{tier.name} tier: {len(runs)} runs, {len(runs) - todo} finished in {out}, {todo} to "
         f"train, {jobs} at a time (rates: {RATES})",
         file=log,
     )
-    for args, h, record in zip(runs, hours, done, strict=True):
+    for args, h, record, steps in zip(runs, hours, done, resumed, strict=True):
         name = Path(args.out).name
         if record is not None:
             cost = f"finished ({record['wall_time_s'] / 60:.0f} min)"
         else:
-            steps = checkpointed_steps(args)
             cost = "no measured rate, no finished run" if np.isnan(h) else f"~{h * 60:.0f} min"
             cost += f" (resumes from its checkpoint at {steps:,})" if steps else ""
         print(f"  {name}: {args.total_timesteps():,} agent-steps, {cost}", file=log)
@@ -345,9 +350,9 @@ def print_plan(tier: Tier, out: Path, jobs: int, log: Any = sys.stdout) -> float
     missing = int(np.isnan(to_train(hours)).sum())
     how = "one run at a time"
     if jobs > 1:
-        serial = float(np.nansum(to_train(hours_left(runs, done, rates, 1))))
+        serial = float(np.nansum(to_train(hours_with(1))))
         unmeasured = sum(
-            f"{a.repr}+{a.arch} N={a.agents} jobs={jobs}" not in rates
+            rate_key(a, jobs) not in rates
             for a, record in zip(runs, done, strict=True)
             if record is None and not is_football(a.task)
         )
